@@ -68,3 +68,18 @@ def test_a_colour_bar_shows_its_ramp_and_leaves_the_rest(ctx, drawn):
     bluish = (bar[..., 2] > 150) & (bar[..., 0] < 100)
     assert reddish.any() and bluish.any()
     assert np.nonzero(reddish)[0].mean() < np.nonzero(bluish)[0].mean(), "high values at the top"
+
+
+def test_a_legend_names_a_dark_series_in_the_text_colour(ctx, drawn):
+    gl, labels = drawn
+    dark = (0.1, 0.1, 0.5)
+    with gl.offscreen((320, 120)) as t:
+        labels.begin(Frame(ctx=ctx, target=t.fbo, size=(320, 120)))
+        labels.legend((0, 0, 320, 120), [("a dark series", dark)], corner="tr")
+        img = t.read().astype(int)
+    bright = img.min(axis=-1) > 180  # the name: light grey on the box, readable whatever the series colour
+    swatch = (img[..., 2] > 90) & (img[..., 0] < 60)
+    assert bright.sum() > 40, "the series' name is drawn in the text colour"
+    assert swatch.any(), "a swatch in the series' colour"
+    assert np.nonzero(swatch)[1].max() < np.nonzero(bright)[1].min(), "the swatch sits before the name"
+    assert np.nonzero(bright)[1].max() > 280, "right-aligned in the top-right corner"

@@ -198,15 +198,19 @@ class Labels:
 
     def legend(self, rect: Rect, entries: Sequence[tuple[str, Sequence[float]]], corner: str = "tr",
                px: int | None = None) -> None:
-        """One line per series, in its colour, stacked from ``corner`` (``tr``, ``tl``, ``br``, ``bl``)."""
+        """One line per series, stacked from ``corner`` (``tr``, ``tl``, ``br``, ``bl``): a swatch in the
+        series' colour, then its name in the text colour (a dark series colour stays readable)."""
         if not self.enabled or not entries:
             return
         px = px or self.px(rect, 0.9)
         line = self.size("Mg", px)[1]
         for i, (label, color) in enumerate(entries):
             y = 6 + i * line if corner[0] == "t" else rect[3] - 6 - (len(entries) - i) * line
-            x = rect[2] - 6 if corner[1] == "r" else 6
-            self.text(rect, f"■ {label}", x, y, px, color, anchor="t" + corner[1])
+            name, swatch = f" {label}", "■"
+            wn, ws = self.size(name, px)[0], self.size(swatch, px)[0]
+            x = rect[2] - 6 - wn - ws if corner[1] == "r" else 6
+            self.text(rect, swatch, x, y, px, color, anchor="tl")
+            self.text(rect, name, x + ws, y, px, TEXT, anchor="tl")
 
     # --- plots ----------------------------------------------------------------------------------------
     def axes(self, rect: Rect, plot: Rect, xlim: tuple[float, float], ylim: tuple[float, float],
