@@ -21,7 +21,7 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from viewer import compare
+from viewer import buffer_plot, compare
 from viewer.check_run import check_values, evaluate
 from viewer.checks import Check, CheckResult
 from viewer.errors import python_fault
@@ -33,6 +33,8 @@ from viewer.ui.context import UIContext, tooltip
 from viewer.ui.layout import Layout
 
 MODES = ("live values", "check's parameters")
+IMAGE_LABELS = ("CPU reference", "GPU output", "diff heat map")
+POINT_LABELS = ("CPU reference: positions", "GPU over the CPU's rings", "error per element")
 
 
 def _image(out: Any) -> np.ndarray:
@@ -88,6 +90,7 @@ class ReferenceView:
         self.result: CheckResult | None = None
         self.evaluations = 0
         self._textures: list[moderngl.Texture] = []
+        self.labels = IMAGE_LABELS  # what the three pictures show
         self.heat_max = 0.0  # the largest error in the heat map
         self.heat_limit: float | None = None  # the error shown as white: the check's tolerance
         self._metric: Any = None
@@ -162,6 +165,11 @@ class ReferenceView:
 
     def _upload(self, ctx: moderngl.Context, expected: Any, actual: Any, heat: np.ndarray | None) -> None:
         e, a = _image(expected), _image(actual)
+        self._release()
+        if buffer_plot.is_point_buffer(e) and e.shape == a.shape:
+            self._upload_points(ctx, e, a, expected)
+            return
+        self.labels = IMAGE_LABELS
         imgs = [compare.as_image(e), compare.as_image(a)]
         if heat is None and e.shape == a.shape:
             try:
@@ -174,7 +182,20 @@ class ReferenceView:
             self.heat_max = float(np.nanmax(h)) if h.size else 0.0
             self.heat_limit = heat_limit(self._metric, expected)
             imgs.append(compare.heat_map(h if h.ndim == 2 else h.reshape(len(h), -1), self.heat_limit))
-        self._release()
+        self._textures_from(ctx, imgs)
+
+    def _upload_points(self, ctx: moderngl.Context, e: np.ndarray, a: np.ndarray, expected: Any) -> None:
+        """A buffer of positions: the CPU's points, the GPU's over them, and the error per element
+        (:mod:`viewer.buffer_plot`), instead of grey stripes of numbers."""
+        err = buffer_plot.element_error(e, a)
+        finite = err[np.isfinite(err)]
+        self.heat_max = float(finite.max()) if finite.size else float("inf")
+        self.heat_limit = heat_limit(self._metric, expected)
+        self.labels = POINT_LABELS
+        self._textures_from(ctx, [buffer_plot.points_plot(e), buffer_plot.points_plot(e, a),
+                                  buffer_plot.error_bars(err, self.heat_limit)])
+
+    def _textures_from(self, ctx: moderngl.Context, imgs: list[np.ndarray]) -> None:
         for img in imgs:
             img = np.ascontiguousarray(_visible(img)[..., :3], dtype=np.uint8)
             tex = ctx.texture((img.shape[1], img.shape[0]), 3, img.tobytes(), alignment=1)
@@ -281,7 +302,7 @@ class ReferenceView:
         avail = imgui.get_content_region_avail().x
         n = len(self._textures)
         side = max((avail - imgui.get_style().item_spacing.x * (n - 1)) / n, ui.px(48))
-        labels = ("CPU reference", "GPU output", "diff heat map")
+        labels = self.labels
         if imgui.begin_table("pictures", n, imgui.TableFlags_.sizing_stretch_same):
             imgui.table_next_row()
             for i in range(n):
@@ -295,7 +316,16 @@ class ReferenceView:
                 imgui.image(imgui.ImTextureRef(tex.glo), (w * k, h * k))
                 ui.track(f"ref:image:{i}")
             imgui.end_table()
-        if n == 3:
+        if n == 3 and self.labels is POINT_LABELS:
+            limit = self.heat_limit
+            imgui.push_text_wrap_pos(0.0)
+            imgui.text_colored(ui.dim_color, "green rings: where the CPU reference puts each element; orange "
+                               "dots: where the GPU put it (x, y after the divide by w). Bars: the error of "
+                               "each element, the white line at " + (f"{limit:.3g} = the check's tolerance"
+                                                                    if limit else "the largest error")
+                               + f" (largest {self.heat_max:.3g})")
+            imgui.pop_text_wrap_pos()
+        elif n == 3:
             self._heat_bar(ui)
             limit = self.heat_limit
             text = (f"heat map: black = no error, white = {limit:.3g} = the check's tolerance per element "
