@@ -32,7 +32,6 @@ import subprocess
 import sys
 import tempfile
 import time
-import uuid
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -86,29 +85,32 @@ def cold_start_headless(runs: int, workdir: Path) -> list[float]:
     return out
 
 
-def copy_projection(root: Path) -> tuple[str, Path, Path]:
-    """The projection demo and every shader, copied so they can be edited; returns (package, module, shaders)."""
-    package = f"cglab_bench_{uuid.uuid4().hex[:8]}"
-    pkg_dir = root / "pkgs" / package
-    pkg_dir.mkdir(parents=True)
-    (pkg_dir / "__init__.py").write_text('"""benchmark copy"""\n')
-    shutil.copy(REPO / "demos" / "projection.py", pkg_dir / "projection.py")
+def copy_demos(root: Path) -> tuple[Path, Path]:
+    """Every demo and every shader, copied so they can be edited; returns (projection's scene module, shaders).
+
+    The copy is a package named ``demos`` first on ``sys.path`` (demo packages import their
+    modules as ``demos.<id>.…``), so this process loads and watches the copy, never the checkout."""
+    pkgs = root / "pkgs"
+    pkgs.mkdir(parents=True)
+    shutil.copytree(REPO / "demos", pkgs / "demos", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(REPO / "shaders", root / "shaders", ignore=shutil.ignore_patterns("__pycache__", "*.py"))
-    sys.path.insert(0, str(root / "pkgs"))
-    return package, pkg_dir / "projection.py", root / "shaders"
+    if "demos" in sys.modules:
+        raise SystemExit("benchmark: 'demos' was imported before the copy; import order changed")
+    sys.path.insert(0, str(pkgs))
+    return pkgs / "demos" / "projection" / "reference.py", root / "shaders"
 
 
-def edit_latency(app, path: Path, old: str, variants: list[str], kind: str) -> list[float]:
-    """Write each variant of ``old`` into ``path``; seconds until a frame with the new code is done."""
+def edit_latency(app, path: Path, edits: int, kind: str) -> list[float]:
+    """Append a numbered comment to ``path`` ``edits`` times (a save the watcher sees, whatever the
+    file holds today); seconds from each write until a frame drawn with the reloaded code is done."""
     text = path.read_text()
-    if old not in text:
-        raise SystemExit(f"benchmark: {old!r} is no longer in {path.name}; update bench_viewer.py")
+    comment = "#" if path.suffix == ".py" else "//"
     lat = []
-    for new in variants:
+    for i in range(edits):
         for _ in range(5):  # settle between edits
             app.step()
         n = len(app.live.records)
-        path.write_text(text.replace(old, new, 1))
+        path.write_text(f"{text}\n{comment} benchmark edit {i}\n")
         t0 = time.perf_counter()
         deadline = t0 + 10
         while time.perf_counter() < deadline:
@@ -194,25 +196,27 @@ def main() -> int:
         print(f"    of which App() -> first frame (in-app):     {ms(in_app)}")
         print(f"  cglab shot projection (headless), spawn -> exit: {ms(cold_start_headless(args.starts, tmp))}")
 
-        package, module, shader_root = copy_projection(tmp)
+        module, shader_root = copy_demos(tmp)
         from viewer.app import App, AppConfig
 
-        app = App(AppConfig(demo="projection", size=(1280, 720), vsync=False, demo_package=package,
+        app = App(AppConfig(demo="projection", size=(1280, 720), vsync=False,
                             shader_root=shader_root, shots_dir=tmp / "shots", presets_dir=tmp / "presets"))
         try:
             for _ in range(10):
                 app.step()
             print(f"\n[hot reload through the real watcher ({app.hot.watcher.backend}), in the window]")
             frag = shader_root / "projection" / "scene.frag"
-            variants = [f"0.25 + 0.65 * key + 0.{20 + i:02d} * fill" for i in range(args.edits)]
-            lat = edit_latency(app, frag, "0.25 + 0.65 * key + 0.2 * fill", variants, "shader")
+            lat = edit_latency(app, frag, args.edits, "shader")
             print(f"  shader edit -> new frame (goal <= 100 ms):  {ms(lat)}")
-            variants = [f"((0.0, 0.5, 0.0), 0.5, (0.9, 0.35, 0.{30 + i:02d}))" for i in range(args.edits)]
-            lat = edit_latency(app, module, "((0.0, 0.5, 0.0), 0.5, (0.9, 0.35, 0.3))", variants, "module")
+            lat = edit_latency(app, module, args.edits, "module")
             print(f"  module edit -> new frame (goal <= 300 ms):  {ms(lat)}")
 
             print(f"\n[frame time at 1280x720, projection demo; {args.frames} alternating frames each]")
+            cache = app.window.ui_cache
+            drawn, reused = cache.drawn, cache.reused
             full, bare = frame_times(app, args.frames)
+            print(f"  UI cache (viewer/ui/ui_cache.py): rasterised {cache.drawn - drawn}, "
+                  f"composited {cache.reused - reused} of the full-UI frames")
             mf, mb = statistics.median(full), statistics.median(bare)
             print(f"  full UI (panels, notes, menu):  {ms(full)}")
             print(f"  bare glfw + moderngl, no imgui: {ms(bare)}")
@@ -220,6 +224,11 @@ def main() -> int:
             app.hide_ui = True
             hidden, bare2 = frame_times(app, max(args.frames // 2, 20))
             print(f"  panels hidden (lecture mode):   {ms(hidden)}  vs bare {ms(bare2)}")
+            app.hide_ui, cache.enabled = False, False
+            direct, bare3 = frame_times(app, max(args.frames // 2, 20))
+            print(f"  without the UI cache:           {ms(direct)}  vs bare {ms(bare3)}: ratio "
+                  f"{statistics.median(direct) / statistics.median(bare3):.2f}")
+            cache.enabled = True
         finally:
             app.close()
         peak_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

@@ -58,9 +58,10 @@ class Chrome:
 
     def _status_text(self) -> None:
         imgui, ui, live = self.imgui, self.ui, self.live
-        parts = [f"{self.frame_ms:5.1f} ms ({1000.0 / max(self.frame_ms, 1e-3):.0f} fps)"]
-        if self.budget.scale < 1.0:
-            parts.insert(0, f"render scale {self.budget.scale:.2f}")
+        ms = self.shown_frame_ms
+        parts = [f"{ms:5.1f} ms ({1000.0 / max(ms, 1e-3):.0f} fps)"]
+        if self.shown_scale < 1.0:
+            parts.insert(0, f"render scale {self.shown_scale:.2f}")
         if self.recorder.active:
             parts.insert(0, "REC")
         elif self.recorder.status:
