@@ -153,7 +153,8 @@ class App(Chrome, Pacing):
         self.layout = None
         try:
             self._start_demo(demo_id, start)
-            self.hot = HotReload.create(self.live, config.debounce, config.polling) if config.watch else None
+            self.hot = HotReload.create(self.live, config.debounce, config.polling, background=True) \
+                if config.watch else None  # (the first frame does not wait for the watcher)
         except BaseException:
             self.live.close()
             self.window.close()
@@ -238,6 +239,8 @@ class App(Chrome, Pacing):
             self.first_frame_s = time.perf_counter() - self.t_start
             if self.config.print_timing:
                 print(f"cglab: first frame {self.first_frame_s * 1000:.0f} ms after the app started", flush=True)
+            if self.hot is not None:
+                self.hot.wait_started()  # from the second frame on, every save is seen
 
     def run(self) -> int:
         times: list[float] = []

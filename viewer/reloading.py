@@ -17,6 +17,7 @@ import linecache
 import logging
 import os
 import sys
+import threading
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -273,11 +274,27 @@ class HotReload:
     applied: int = 0
     last: list[ReloadRecord] = field(default_factory=list)
 
+    _starting: threading.Thread | None = None
+
     @classmethod
-    def create(cls, live: LiveDemo, debounce: float = 0.05, polling: bool = False) -> HotReload:
+    def create(cls, live: LiveDemo, debounce: float = 0.05, polling: bool = False,
+               background: bool = False) -> HotReload:
+        """Watch the demo's roots. ``background``: hash the files and start the observer on a thread
+        (about 0.2–0.5 s the first frame does not need); :meth:`wait_started` joins it."""
         watcher = FileWatcher(live.roots, debounce=debounce, polling=polling)
-        watcher.start()
-        return cls(live, watcher)
+        hot = cls(live, watcher)
+        if background:
+            hot._starting = threading.Thread(target=watcher.start, name="cglab-watch-start", daemon=True)
+            hot._starting.start()
+        else:
+            watcher.start()
+        return hot
+
+    def wait_started(self) -> None:
+        """Block until a background start is done (the window calls it after its first frame)."""
+        if self._starting is not None:
+            self._starting.join()
+            self._starting = None
 
     def pump(self) -> list[ReloadRecord]:
         """Apply whatever settled since the last call (on the GL thread, between frames)."""
@@ -289,4 +306,5 @@ class HotReload:
         return self.last
 
     def close(self) -> None:
+        self.wait_started()
         self.watcher.stop()
