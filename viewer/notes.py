@@ -12,6 +12,7 @@ import html
 import re
 import textwrap
 from dataclasses import dataclass
+from functools import lru_cache
 
 from viewer.typeset import TypesetError, split_display, to_mathml
 
@@ -61,8 +62,10 @@ def parse(markdown: str) -> list[Block]:
     return blocks
 
 
-def tokens(text: str) -> list[tuple[str, str]]:
-    """``(kind, value)`` for one paragraph: ``word``, ``space``, ``math``, ``bold``, ``italic``."""
+@lru_cache(maxsize=1024)
+def tokens(text: str) -> tuple[tuple[str, str], ...]:
+    """``(kind, value)`` for one paragraph: ``word``, ``space``, ``math``, ``bold``, ``italic``
+    (cached: the window lays the notes out every frame)."""
     out = []
     for m in _TOKEN.finditer(text):
         tok = m.group(0)
@@ -78,7 +81,7 @@ def tokens(text: str) -> list[tuple[str, str]]:
             out.append(("space", " "))
         else:
             out.append(("word", tok))
-    return out
+    return tuple(out)
 
 
 def _inline_html(text: str) -> str:
