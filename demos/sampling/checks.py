@@ -8,11 +8,10 @@ GPU sides call the demo's GLSL paths (``gpu_warp``, ``gpu_halton``, ``gpu_histog
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 
+from demos.sampling.mh_checks import MH_CHECKS, Chi2Rejects
 from demos.sampling.reference import (
     PDFS,
     WARPS,
@@ -28,7 +27,7 @@ from demos.sampling.reference import (
     sphere_pdf,
 )
 from viewer.check_run import CheckRun
-from viewer.checks import Agreement, Check, MaxRelativeError, Outcome, ScalarAtLeast
+from viewer.checks import Agreement, Check, MaxRelativeError, ScalarAtLeast
 from viewer.stats import Chi2Fit, direction_histogram, integrate_pdf_grid
 
 CHECK_SEED = 7
@@ -186,19 +185,6 @@ def _chi2_disk_cpu(pdf: str) -> Callable[[CheckRun], dict]:
     return expected
 
 
-@dataclass(frozen=True)
-class Chi2Rejects(Chi2Fit):
-    """The lesson as a check: the χ² test must REJECT the fit (p-value ≤ the Šidák level), and for
-    a statistical reason, not an outright failure (NaN samples, samples where the pdf is 0)."""
-
-    name: str = "χ² p-value (must reject)"
-    op: ClassVar[str] = "<="
-
-    def evaluate(self, actual, expected) -> Outcome:
-        r = self.result(actual, expected)
-        return Outcome(r.p_value, (not r.reason) and r.p_value <= r.level, np.asarray(r.residuals, dtype=np.float64))
-
-
 _CHI2_WHY = ("10⁶ GLSL samples (one transform-feedback pass; the check takes ~{t} s on llvmpipe) {grid}; "
              "Pearson's χ², cells "
              "expecting < 5 pooled, α = 0.01 Šidák-corrected over the {m} fits; a sample where the pdf is 0 "
@@ -254,4 +240,5 @@ CHECKS: tuple[Check, ...] = (
           "over 64 seeded runs of N = 256, noise ~±10 %); 1.8 leaves that room; a cosine pdf of 1/π gives 0.25",
           size=(64, 64), what="scalar"),
     *CHI2_CHECKS,
+    *MH_CHECKS,
 )

@@ -18,8 +18,11 @@ import moderngl
 import numpy as np
 
 from demos.sampling.checks import CHECKS
+from demos.sampling.layout import panels
+from demos.sampling.metropolis import BUMPS_1D, BUMPS_2D, MAX_BUMPS, PROPOSALS
+from demos.sampling.mh_panels import MetropolisDrawing
 from demos.sampling.notes import NOTES, STORIES
-from demos.sampling.panels import BACKGROUND, PanelDrawing, split
+from demos.sampling.panels import BACKGROUND, PanelDrawing
 from demos.sampling.reference import (
     INTEGRANDS,
     PATTERNS,
@@ -32,22 +35,24 @@ from demos.sampling.reference import (
 from viewer.demo import Demo, Frame
 from viewer.draw import Dots, DynamicVertexArray, ThickLines
 from viewer.gl import capture
-from viewer.labels import Labels, text_px
-from viewer.params import Bool, Choice, Float, Int, Schema, Values
+from viewer.labels import Labels
+from viewer.params import Bool, Choice, Float, Int, ParamError, Points, Schema, Values
 
 WARP_KINDS = {"disk_naive": 0, "disk_uniform": 1, "hemisphere_uniform": 2, "hemisphere_cosine": 3}
-PANELS = ("all", "points", "disk", "hemisphere", "convergence")
+PANELS = ("all", "points", "disk", "hemisphere", "convergence", "metropolis")
 # where a parameter is read: the sample-set panels draw ξ and its warps, the plot the MC runs
 _SETS = {"panel": ("all", "points", "disk", "hemisphere")}
 _PLOT = {"panel": ("all", "convergence")}
+_MH = {"panel": ("metropolis",)}
 
-class SamplingDemo(PanelDrawing, Demo):
+class SamplingDemo(MetropolisDrawing, PanelDrawing, Demo):
     id = "sampling"
     title = "Sampling: discrepancy, warps and importance sampling"
     section = "5. Ray-based graphics"  # discrepancy, rotated grid; ray sampling is in 6. Illumination
     topics = ("super-sampling patterns", "stratified sampling", "rotated grid", "Halton sequence",
               "discrepancy", "inversion method", "uniform disk sampling", "hemisphere sampling",
-              "importance sampling", "Monte-Carlo estimator")
+              "importance sampling", "Monte-Carlo estimator", "Metropolis sampling", "Metropolis-Hastings",
+              "burn-in", "detailed balance")
     notes = NOTES
 
     checks = CHECKS
@@ -73,6 +78,25 @@ class SamplingDemo(PanelDrawing, Demo):
             group="monte carlo", when=_PLOT),
         Bool("show_box", True, "Outline the anchored box [0, v1) × [0, v2) that attains D*", group="view",
              when={"panel": ("all", "points")}),
+        Choice("proposal", "symmetric", "mutate(X): a symmetric random walk (Metropolis), a drifted walk "
+               "with the Hastings ratio, or the drifted walk without it (breaks detailed balance)",
+               choices=PROPOSALS, group="metropolis", when=_MH),
+        Float("width", 1.5, "σ: the mutation's step width, X' = X + δ + σ z", lo=0.05, hi=50.0, log=True,
+              group="metropolis", when=_MH),
+        Float("drift", 0.5, "δ/σ: the drifted walk's mean step along +x (the asymmetric T)", lo=0.0, hi=2.0,
+              step=0.05, group="metropolis", when={"panel": ("metropolis",), "proposal": ("hastings", "no_hastings")}),
+        Int("chain_steps", 1000, "n: steps of every chain", lo=8, hi=8192, group="metropolis", when=_MH),
+        Int("burn_in", 100, "Steps left out of the histograms (greyed in the trace)", lo=0, hi=4096,
+            group="metropolis", when=_MH),
+        Int("n_chains", 16, "Independent chains of width σ pooled into the histograms", lo=1, hi=256,
+            group="metropolis", when=_MH),
+        Float("start", 3.0, "X0: every chain starts here (2D: at (X0, X0))", lo=-4.0, hi=4.0, group="metropolis",
+              when=_MH),
+        Points("bumps_1d", BUMPS_1D, "The 1D target f(x) = Σ w exp(−(x − μ)²/(2s²)): one row μ, s, w per bump "
+               "(s ≥ 0.05, w ≥ 0)", dim=3, lo=-5.0, hi=5.0, min_count=1, max_count=MAX_BUMPS, group="metropolis",
+               when=_MH),
+        Points("bumps_2d", BUMPS_2D, "The 2D target: one row μx, μy, s, w per bump (s ≥ 0.05, w ≥ 0)", dim=4,
+               lo=-4.0, hi=4.0, min_count=1, max_count=MAX_BUMPS, group="metropolis", when=_MH),
         Float("dot_size", 7.0, "Dot diameter at 540 px of view height (the plot's dots keep 7 px)", lo=1.0,
               hi=24.0, unit="px", group="view", when=_SETS),
     ))
@@ -81,7 +105,17 @@ class SamplingDemo(PanelDrawing, Demo):
 
     @classmethod
     def validate(cls, values: Values) -> None:
-        """Every combination the ranges allow is valid (grid patterns round N down to a square)."""
+        """Grid patterns round N down to a square (valid); the targets need bumps of width s ≥ 0.05 and
+        weight w ≥ 0, at least one w > 0; the burn-in must leave steps to record."""
+        for name, col in (("bumps_1d", 1), ("bumps_2d", 2)):
+            b = np.asarray(values[name], dtype=np.float64)
+            if np.any(b[:, col] < 0.05):
+                raise ParamError(f"parameter '{name}': a bump's width s = {b[:, col].min():g} is below 0.05")
+            if np.any(b[:, col + 1] < 0) or not np.any(b[:, col + 1] > 0):
+                raise ParamError(f"parameter '{name}': weights must be ≥ 0 with at least one > 0")
+        if values.burn_in >= values.chain_steps:
+            raise ParamError(f"parameter 'burn_in': {values.burn_in} leaves none of the {values.chain_steps} "
+                             "steps for the histograms (burn_in < chain_steps)")
 
     # --- GL --------------------------------------------------------------------------------------
     def setup(self) -> None:
@@ -105,6 +139,7 @@ class SamplingDemo(PanelDrawing, Demo):
         self._mc_key: tuple | None = None
         self.data: dict[str, Any] = {}
         self.mc: dict[str, np.ndarray] = {}
+        self._mh_setup()
 
     # --- GPU computations (each from the ξ inputs) ---------------------------------------------
     def gpu_halton(self, n: int, start: int = 1) -> np.ndarray:
@@ -196,26 +231,33 @@ class SamplingDemo(PanelDrawing, Demo):
         frame.clear(frame.rect, BACKGROUND)
         panel = self.values.panel
         draw = {"points": self._points, "disk": self._disk, "hemisphere": self._hemisphere,
-                "convergence": self._convergence}
+                "convergence": self._convergence, "metropolis": self._metropolis}
         self.labels.begin(frame)
-        if panel == "all":
-            cells = split(frame.rect, 2, 2)
-            # words sized for most of the view, not for a quarter of it (Labels sizes by the rect's height)
-            # (a tall view: by its width, so that a quarter's titles still fit across it)
-            self.labels.scale *= text_px(round(0.7 * min(h, frame.rect[2]))) / text_px(max(h // 2, 1))
-            for name, cell in zip(("points", "disk", "hemisphere", "convergence"), cells, strict=True):
-                self._panel(frame, cell, draw[name])
-        else:
-            self._panel(frame, frame.rect, draw[panel])
+        for name, inner, label_scale in panels(panel, frame.rect, frame.scale):
+            self.labels.scale = label_scale  # "all": words sized for most of the view, not a quarter
+            self._panel(frame, inner, draw[name])
         ctx.disable(moderngl.BLEND)
         ctx.viewport = frame.rect
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The sample, warp, histogram bin or chain state under ``pixel`` and its computation."""
+        from demos.sampling.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size)
+
     # --- live numbers ---------------------------------------------------------------------------
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
-        """N, the star discrepancy and its box, inner-ring shares, MC estimates and errors."""
+        """N, the star discrepancy and its box, inner-ring shares, MC estimates and errors; on the
+        Metropolis panel the acceptance rates and the samples kept."""
+        v = self.values
+        if v.panel == "metropolis" and self.mh:
+            one, two = self.mh["1d"], self.mh["2d"]
+            return {"samples kept (1D, 2D)": (len(one["samples"]), len(two["samples"])),
+                    "acceptance rate at σ (1D, 2D)": (one["acceptance_sigma"], two["acceptance_sigma"]),
+                    "mean of X after burn-in (1D)": float(one["samples"].mean()),
+                    "target mean Σ w s μ / Σ w s (1D)": _target_mean(v.bumps_1d)}
         if not self.data or not self.mc:
             return {}
-        v = self.values
         _, exact = integrand(v.integrand, v.power)
         err_u, err_c = self.mc["uniform"], self.mc["cosine"]
         return {
@@ -228,6 +270,13 @@ class SamplingDemo(PanelDrawing, Demo):
             f"RMS error uniform / cosine at N={int(self.mc['n'][-1])}": (float(err_u[-1]), float(err_c[-1])),
             "variance ratio uniform/cosine": float(err_u[-1] ** 2 / max(err_c[-1] ** 2, 1e-300)),
         }
+
+
+def _target_mean(bumps) -> float:
+    """The 1D target's mean: the bumps' centres weighted by their masses ``w s``."""
+    b = np.asarray(bumps, dtype=np.float64)
+    b = b[b[:, 2] > 0]
+    return float(np.sum(b[:, 0] * b[:, 1] * b[:, 2]) / np.sum(b[:, 1] * b[:, 2]))
 
 
 DEMO = SamplingDemo

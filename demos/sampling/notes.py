@@ -36,6 +36,26 @@ cosine-weighted $p$ is close to $f$ and the RMS error (cyan) lies below uniform'
 $m = 1$, $f/p = \pi$ exactly: zero variance. For $f = 1 - \cos\theta$ it is a bad $p$ and the
 variance grows. The grey line "∝ N^(−1/2) reference" is the $1/\sqrt N$ slope. Plot "Monte-Carlo RMS error
 vs N": samples $N$ on a log scale (ticks every $4\times$), RMS error on a log scale (a line per decade).
+
+**Metropolis sampling** (panel "metropolis"). The lecture's loop: $X = X_0$; for $i = 1..n$:
+$X' = \mathrm{mutate}(X)$, $a = \mathrm{accept}(X, X')$, if $\mathrm{random}() < a$ then $X = X'$;
+$\mathrm{record}(X)$. The target is only known up to its normalisation: a mixture of bumps
+$f(x) = \sum_k w_k\, e^{-|x - \mu_k|^2 / (2 s_k^2)}$ (edit `bumps_1d` rows $\mu, s, w$ and
+`bumps_2d` rows $\mu_x, \mu_y, s, w$). Hastings' acceptance probability
+
+$$a(x \to x') = \min\left(1, \frac{f(x')\, T(x' \to x)}{f(x)\, T(x \to x')}\right)$$
+
+makes $f$ stationary through detailed balance $f(x)\,T(x \to x')\,a(x \to x') = f(x')\,T(x' \to x)\,a(x' \to x)$.
+Mutations $x' = x + \delta + \sigma z$, $z \sim N(0, I)$: the symmetric random walk ($\delta = 0$,
+Metropolis: the $T$'s cancel, $a = \min(1, f(x')/f(x))$); the drifted walk $\delta = $ `drift`$\,\sigma$
+along $+x$ with its ratio $T(x' \to x)/T(x \to x') = e^{-2\delta\cdot(x' - x)/\sigma^2}$; and the same
+walk WITHOUT that ratio, which breaks detailed balance: its histogram drifts off the target (and
+the χ² test rejects it). The first `burn_in` steps remember $X_0$ and are left out (greyed in
+"trace of chain 0"). "acceptance rate vs proposal width σ": small steps are almost always
+accepted but explore slowly; large steps are almost always refused; $\approx 0.44$ in 1D and
+$0.23$ in many dimensions are the classic efficient rates (Roberts, Gelman & Gilks). The chains
+run in GLSL, one per vertex of a transform-feedback pass, with counter-based random numbers the
+numpy reference reproduces.
 """
 
 STORIES = {
@@ -62,5 +82,28 @@ STORIES = {
             Step("A bad p: f = 1 − cos θ is largest where cos θ/π is smallest; importance sampling now "
                  "increases the variance.",
                  {"panel": "convergence", "integrand": "grazing"}),
+        )),
+        "metropolis": Story("Metropolis–Hastings: mutate, accept, record", (
+            Step("A symmetric random walk X' = X + σz on a mixture of three bumps: accept with "
+                 "a = min(1, f(X')/f(X)). After burn-in the histogram follows f/Z (yellow) in 1D and 2D.",
+                 {"panel": "metropolis"}),
+            Step("Start far out (X0 = −4) and keep a long burn-in: the greyed start of the trace walks in "
+                 "from X0 before the chain forgets it.",
+                 {"panel": "metropolis", "start": -4.0, "burn_in": 300}),
+            Step("Tiny steps (σ = 0.1): nearly every mutation is accepted, but the chain crawls and the "
+                 "histogram has not seen every bump yet.",
+                 {"panel": "metropolis", "width": 0.1, "n_chains": 4}),
+            Step("Huge steps (σ = 20): almost every mutation lands where f is tiny and is refused; the "
+                 "trace sticks for long stretches (see the acceptance plot on the right).",
+                 {"panel": "metropolis", "width": 20.0, "n_chains": 4}),
+            Step("An asymmetric mutation: drifting by δ = 0.5σ to the right, corrected by the Hastings "
+                 "ratio T(X'→X)/T(X→X') = exp(−2δ·(X'−X)/σ²): the histogram still follows f/Z.",
+                 {"panel": "metropolis", "proposal": "hastings"}),
+            Step("The same drift WITHOUT the Hastings ratio breaks detailed balance: the chains pile up "
+                 "to the right of the target (the χ² check rejects it).",
+                 {"panel": "metropolis", "proposal": "no_hastings"}),
+            Step("Edit the target: one narrow bump far from the others. A chain with σ = 1 rarely jumps "
+                 "between them; more chains or wider steps are needed.",
+                 {"panel": "metropolis", "bumps_1d": [[-3.0, 0.3, 1.0], [2.5, 0.5, 1.0]], "width": 1.0}),
         )),
     }

@@ -13,6 +13,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from demos.sampling import layout as geo
 from viewer.demo import Frame
 from viewer.draw import ortho_2d
 from viewer.labels import DIM, NO_BOX, Rect
@@ -62,29 +63,6 @@ def _circle(n: int = 128) -> np.ndarray:
     return np.stack([np.cos(t), np.sin(t)], axis=1)
 
 
-def _square_in(rect: Rect, margin: int) -> Rect:
-    """The largest square inside ``rect`` less ``margin`` px on each side, centred."""
-    x, y, w, h = rect
-    s = max(1, min(w, h) - 2 * margin)
-    return (x + (w - s) // 2, y + (h - s) // 2, s, s)
-
-
-def split(rect: Rect, cols: int, rows: int) -> list[Rect]:
-    """Cells of ``rect`` row by row from the top (GL's bottom-left origin), each at least 1 px."""
-    x, y, w, h = rect
-    out = []
-    for r in range(rows):
-        for c in range(cols):
-            x0, x1 = x + w * c // cols, x + w * (c + 1) // cols
-            y1, y0 = y + h - h * r // rows, y + h - h * (r + 1) // rows
-            out.append((x0, y0, max(1, x1 - x0), max(1, y1 - y0)))
-    return out
-
-
-def _below(rect: Rect, top: int, bottom: int = 0, left: int = 0, right: int = 0) -> Rect:
-    x, y, w, h = rect
-    return (x + left, y + bottom, max(1, w - left - right), max(1, h - top - bottom))
-
 
 class PanelDrawing:
     """The four panels (mixed into the demo: ``self.values``, ``data``, ``mc``, ``lines``, ``dots``,
@@ -92,13 +70,7 @@ class PanelDrawing:
 
     def _band(self, rect: Rect, subtitle: bool = True) -> int:
         """Height kept at the top of ``rect`` for its title (and subtitle)."""
-        lb = self.labels
-        return round(lb.px(rect, 1.15) * 1.3 + (lb.px(rect, 0.85) * 1.3 if subtitle else 0) + 6)
-
-    def _bar_band(self, rect: Rect) -> int:
-        """Width kept at the right of ``rect`` for a colour bar (name, bar, ticks)."""
-        px = self.labels.px(rect, 0.85)
-        return round(px * 4.6) + 14
+        return geo.band(rect, self.labels.px, subtitle)
 
     def _name(self, rect: Rect, panel: Rect, text: str, color=None) -> int:
         """A sub-view's name centred along its top, sized like the panel's words; its height."""
@@ -106,10 +78,7 @@ class PanelDrawing:
         self.labels.text(rect, text, rect[2] / 2, 2, px, color[:3] if color else DIM, "tc")
         return round(px * 1.3) + 2
 
-    def _panel(self, frame: Frame, rect: Rect, fn) -> None:
-        m = max(1, int(3 * self.scale))
-        x, y, w, h = rect
-        inner = (x + m, y + m, max(1, w - 2 * m), max(1, h - 2 * m))
+    def _panel(self, frame: Frame, inner: Rect, fn) -> None:
         frame.clear(inner, PANEL)
         fn(frame, inner)
 
@@ -124,11 +93,9 @@ class PanelDrawing:
     def _points(self, frame: Frame, rect: Rect) -> None:
         """The sample set in the unit square, the strata of the grid patterns, the worst box."""
         lb = self.labels
-        px = lb.px(rect, 0.85)
-        area = _below(rect, self._band(rect) + round(px * 1.4), bottom=round(px * 2.8), left=round(px * 2.4))
-        sq = _square_in(area, max(2, int(4 * self.scale)))
+        sq = geo.points_square(rect, lb.px, self.scale)
         vp = self._use(sq)
-        lim = (-0.03, 1.03)
+        lim = geo.SQUARE_LIM
         mvp = ortho_2d(*lim, *lim)
         v = self.values
         if v.pattern in ("stratified", "regular"):
@@ -156,22 +123,17 @@ class PanelDrawing:
     def _disk(self, frame: Frame, rect: Rect) -> None:
         """Wrong and right disk warps: points on top, density heat maps (÷ uniform) below."""
         v = self.values
-        bar = self._bar_band(rect)
-        grid = _below(rect, self._band(rect, subtitle=False), right=bar)
-        cells = split(grid, 2, 2)
+        lay = geo.disk_squares(rect, self.labels.px, self.scale)
+        cells = lay["cells"]
         expected = v.hist_samples * (2.0 / v.bins) ** 2 / np.pi
         names = []
         for col, (kind, color, name) in enumerate((("disk_naive", NAIVE, "wrong: r = ξ₁"),
                                                    ("disk_uniform", RIGHT, "right: r = √ξ₁"))):
-            top = _below(cells[col], self._name_height(rect))
-            sq = _square_in(top, max(2, int(3 * self.scale)))
-            vp = self._use(sq)
-            mvp = ortho_2d(-1.06, 1.06, -1.06, 1.06)
+            vp = self._use(lay["points_" + kind])
+            mvp = ortho_2d(-geo.DISK_LIM, geo.DISK_LIM, -geo.DISK_LIM, geo.DISK_LIM)
             self.lines.draw(mvp, _circle(), OUTLINE, 2.0, vp)
             self.dots.draw(mvp, self.data[kind][:, :2], color, self._dot(len(self.data[kind])) * 0.8)
-            bottom = _below(cells[2 + col], self._name_height(rect))
-            sq = _square_in(bottom, max(2, int(3 * self.scale)))
-            vp = self._use(sq)
+            vp = self._use(lay["heat_" + kind])
             self.hist_tex[kind].use(0)
             self.heat_prog.set(u_hist=0, u_bins=v.bins, u_expected=float(expected), u_max_ratio=MAX_RATIO)
             self.heat_vao.render(moderngl.TRIANGLE_STRIP)
@@ -181,8 +143,7 @@ class PanelDrawing:
         for top, bottom, name, color in names:
             self._name(top, rect, name, color)
             self._name(bottom, rect, "density p·π")
-        band = (rect[0] + rect[2] - bar, cells[2][1], bar, cells[2][3])
-        self._colorbar(rect, band, inferno(np.linspace(0, 1, 48)), 0.0, MAX_RATIO, "p(x, y) · π", [0, 1, 2, 3])
+        self._colorbar(rect, lay["bar"], inferno(np.linspace(0, 1, 48)), 0.0, MAX_RATIO, "p(x, y) · π", [0, 1, 2, 3])
 
     def _colorbar(self, panel: Rect, band: Rect, colors, lo: float, hi: float, name: str, ticks) -> None:
         """A colour bar in ``band`` with words sized like the panel's (Labels sizes them by the rect)."""
@@ -194,18 +155,17 @@ class PanelDrawing:
             self.labels.scale = base
 
     def _name_height(self, panel: Rect) -> int:
-        return round(self.labels.px(panel, 0.9) * 1.3) + 2
+        return geo.name_height(panel, self.labels.px)
 
     # --- hemisphere warps -----------------------------------------------------------------------------
     def _hemisphere(self, frame: Frame, rect: Rect) -> None:
         """Uniform and cosine-weighted hemisphere samples seen from above, coloured by height z = cos θ."""
-        bar = self._bar_band(rect)
-        cells = split(_below(rect, self._band(rect, subtitle=False), right=bar), 2, 1)
-        mvp = ortho_2d(-1.06, 1.06, -1.06, 1.06)
+        lay = geo.hemisphere_squares(rect, self.labels.px, self.scale)
+        cells = lay["cells"]
+        mvp = ortho_2d(-geo.DISK_LIM, geo.DISK_LIM, -geo.DISK_LIM, geo.DISK_LIM)
         rings = []
-        for cell, (kind, color) in zip(cells, (("hemisphere_uniform", UNIFORM), ("hemisphere_cosine", COSINE)),
-                                       strict=True):
-            sq = _square_in(_below(cell, self._name_height(rect)), max(2, int(6 * self.scale)))
+        for kind, color in (("hemisphere_uniform", UNIFORM), ("hemisphere_cosine", COSINE)):
+            sq = lay[kind]
             vp = self._use(sq)
             for r in (np.sin(np.radians(30)), np.sin(np.radians(60))):  # θ = 30°, 60° rings
                 self.lines.draw(mvp, _circle() * r, GRID, 1.0, vp)
@@ -224,16 +184,15 @@ class PanelDrawing:
                 r = np.sin(np.radians(deg)) / 1.06 * sq[2] / 2
                 lb.text(cell, f"{deg}°", sq[0] - cell[0] + sq[2] / 2 + 2, top + sq[3] / 2 - r,
                         lb.px(rect, 0.7), DIM, "bl", NO_BOX)
-        band = (rect[0] + rect[2] - bar, cells[0][1], bar, cells[0][3])
-        self._colorbar(rect, band, height_colors(np.linspace(0, 1, 32)), 0.0, 1.0, "height z = cos θ", [0, 0.5, 1])
+        self._colorbar(rect, lay["bar"], height_colors(np.linspace(0, 1, 32)), 0.0, 1.0, "height z = cos θ",
+                       [0, 0.5, 1])
 
     # --- convergence ------------------------------------------------------------------------------------
     def _convergence(self, frame: Frame, rect: Rect) -> None:
         """RMS error of F_N against N, log-log: x = log2 N, y = log10 error (floored at 1e-8)."""
         lb = self.labels
         px = lb.px(rect, 0.85)
-        plot = _below(rect, self._band(rect) + round(px * 1.4), bottom=round(px * 2.8), left=round(px * 3.4),
-                      right=round(px * 2.0))
+        plot = geo.convergence_plot(rect, lb.px)
         vp = self._use(plot)
         n = self.mc["n"].astype(np.float64)
         lx = np.log2(n)
