@@ -32,12 +32,14 @@ from demos.mipmap.scene import (
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Lines, ortho_2d
+from viewer.gl import Target, read_framebuffer, reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, File, Float, Int, ParamError, Schema, Values, Vec
 from viewer.textures import as_float_image
 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
 ANISO_EXT = "GL_EXT_texture_filter_anisotropic"
+VIEW_OFFSET = (37, 23)  # checks draw into a view this far into a larger target (odd: quads shift)
 FILTERS = ("nearest", "bilinear", "trilinear", "anisotropic", "levels", "D")
 
 
@@ -128,6 +130,7 @@ class MipmapDemo(Demo):
         self.tex = self.level_tex = self.image_tex = None
         self._tex_key = self._mesh_key = None
         self._ripmap_cache: dict[str, Any] = {}
+        self.drawn: dict[str, Any] = {}  # the last frame's inset layouts (explain reads them)
         self._upload_texture()
 
     def changed(self, names: set[str]) -> None:
@@ -167,7 +170,8 @@ class MipmapDemo(Demo):
         self._tex_key = key
         self._ripmap_cache.clear()
 
-    def _set_ground(self, prog, size: tuple[int, int], mode: int = 0) -> Ground:
+    def _set_ground(self, prog, size: tuple[int, int], mode: int = 0,
+                    origin: tuple[int, int] = (0, 0)) -> Ground:
         v = self.values
         g = ground_of(v)
         self._upload_mesh(g)
@@ -176,7 +180,7 @@ class MipmapDemo(Demo):
         # the ground and the D-probe programs both come here; the probe lacks the filter's uniforms
         prog.set_shared(u_mvp=g.projection(w / h) @ g.view(),
                         u_tex_size=(float(tw), float(th)), u_max_level=float(self.levels_count - 1),
-                        u_mode=mode, u_H=uv_homography(g, size), u_view_origin=(0.0, 0.0),
+                        u_mode=mode, u_H=uv_homography(g, size), u_view_origin=(float(origin[0]), float(origin[1])),
                         u_tex=0, u_levels=1)
         return g
 
@@ -201,7 +205,8 @@ class MipmapDemo(Demo):
         frame.clear((x0, y0, w, h), SKY)  # no depth test, no blending: the framework's reset state
         ctx.viewport = (x0, y0, w, h)
         mode = {"levels": 1, "D": 2}.get(v.filter, 0)
-        self._set_ground(self.ground_prog, (w, h), mode)
+        self.drawn = {"size": (w, h), "labels": frame.labels and frame.rect[3] >= MIN_LABELLED_HEIGHT}
+        self._set_ground(self.ground_prog, (w, h), mode, (x0, y0))
         self._bind(v.filter if mode == 0 else "trilinear")
         self.ground_vao.render()
         self._unbind()
@@ -281,6 +286,12 @@ class MipmapDemo(Demo):
         out["mip_levels"] = self.levels_count
         return out
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """uv, the derivatives, L, D and the filter's levels and weights at ``pixel`` (or the inset it is in)."""
+        from demos.mipmap.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, self.drawn, self.has_aniso)
+
     # --- checks: GPU sides ----------------------------------------------------------------------
     def gpu_pyramid(self, run: CheckRun) -> np.ndarray:
         """Every level of the driver's ``build_mipmaps``, fetched by ``texelFetch`` into a float32
@@ -300,12 +311,30 @@ class MipmapDemo(Demo):
         return pack_pyramid(levels)
 
     def _render_ground_f32(self, prog, vao, size: tuple[int, int], mode: int, filter_name: str) -> np.ndarray:
-        with self.gl.offscreen(size, dtype="f4", depth=False) as target:
-            self._set_ground(prog, size, mode)
+        """The ground alone in float32, drawn in a sub-view at ``VIEW_OFFSET`` of a larger target as the
+        window draws into its view (``u_view_origin`` then matters: mode 3's exact derivatives)."""
+        (ox, oy), (w, h) = VIEW_OFFSET, size
+        with self.gl.offscreen((w + 2 * ox, h + 2 * oy), dtype="f4", depth=False) as target:
+            self.ctx.viewport = (ox, oy, w, h)
+            self._set_ground(prog, size, mode, (ox, oy))
             self._bind(filter_name)
             vao.render()
             self._unbind()
-            return target.read(components=4)
+            return read_framebuffer(target.fbo, (ox, oy, w, h), 4, "f4")
+
+    def gpu_frame(self, run: CheckRun) -> np.ndarray:
+        """The frame exactly as the window draws it (``render``, labels off) into a view at
+        ``VIEW_OFFSET`` of a larger framebuffer; ``(h, w, 3)`` float in [0, 1], top row first."""
+        (ox, oy), (w, h) = VIEW_OFFSET, run.size
+        target = Target(self.ctx, (w + 2 * ox, h + 2 * oy))
+        try:
+            frame = Frame(ctx=self.ctx, target=target.fbo, size=target.size, labels=False, viewport=(ox, oy, w, h))
+            target.use().clear()
+            reset_state(self.ctx)
+            self.render(frame)
+            return read_framebuffer(target.fbo, (ox, oy, w, h)).astype(np.float64) / 255.0
+        finally:
+            target.release()
 
     def gpu_d(self, run: CheckRun) -> np.ndarray:
         """D from dFdx/dFdy in the fragment shader (float32 target), on the CPU's region."""
@@ -319,6 +348,13 @@ class MipmapDemo(Demo):
                                f"{self.ctx.version_code}")
         out = self._render_ground_f32(self.dprobe_prog, self.dprobe_vao, run.size, 0, "trilinear")
         return np.where(d_region(run.values, run.size)["region"], out[..., 1], 0.0)
+
+    def gpu_query_lod_clamped(self, run: CheckRun) -> np.ndarray:
+        """``textureQueryLod(...).x``: the level of detail the sampler uses (clamped), on the CPU's region."""
+        if not self.has_query_lod:
+            raise RuntimeError(f"textureQueryLod needs GLSL 4.00 (GL 4.0); this context is {self.ctx.version_code}")
+        out = self._render_ground_f32(self.dprobe_prog, self.dprobe_vao, run.size, 0, "trilinear")
+        return np.where(d_region(run.values, run.size)["region"], out[..., 2], 0.0)
 
     def gpu_filtered(self, run: CheckRun) -> np.ndarray:
         """The ground through the sampler of ``filter`` (nearest, bilinear), RGB float32."""

@@ -14,7 +14,8 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from demos.mipmap.reference import LEVEL_COLORS
+from demos.mipmap.layout import footprint_layout, footprint_shapes, pyramid_layout
+from demos.mipmap.reference import d_ramp, level_color
 from demos.mipmap.scene import probe_footprint, rect_strip
 from viewer.demo import Frame
 from viewer.draw import ortho_2d
@@ -25,28 +26,6 @@ PANEL = (0.05, 0.05, 0.07)
 FILTER_TITLES = {"nearest": "nearest texel", "bilinear": "bilinear", "trilinear": "trilinear (mipmap)",
                  "anisotropic": "anisotropic", "levels": "the mip level the hardware picks",
                  "D": "level of detail D = log₂ L"}
-
-
-def level_color(k: int) -> tuple[float, float, float]:
-    """Level ``k``'s colour (the last one for every level beyond the list)."""
-    return tuple(float(c) for c in LEVEL_COLORS[min(max(k, 0), len(LEVEL_COLORS) - 1)])
-
-
-def d_ramp(d: np.ndarray, q: float) -> np.ndarray:
-    """``palette.glsl``'s ``d_ramp`` on the CPU (for the colour bar): ``(n,)`` D → ``(n, 3)`` RGB.
-    Below 0 level 0's colour fades to white by ``D = -3``; above, colour k to k+1, held past ``q``."""
-    d = np.asarray(d, dtype=np.float64)
-    out = np.empty((len(d), 3))
-    neg = d < 0
-    t = np.clip(-d[neg] / 3.0, 0.0, 1.0)[:, None]
-    out[neg] = (1 - t) * np.array(level_color(0)) + t
-    dd = np.minimum(d[~neg], q)
-    k = np.floor(dd).astype(int)
-    f = (dd - k)[:, None]
-    lo = np.array([level_color(i) for i in k]).reshape(-1, 3)
-    hi = np.array([level_color(i + 1) for i in k]).reshape(-1, 3)
-    out[~neg] = (1 - f) * lo + f * hi
-    return out
 
 
 def sized(rect: Rect, h: int) -> Rect:
@@ -82,31 +61,17 @@ def draw_pyramid(demo: Any, frame: Frame, view: Rect) -> Rect:
     labels = demo.labels
     tw, th = demo.tex.width, demo.tex.height
     n = demo.levels_count
-    side = max(int(h * 0.24), 16)
-    lw0 = int(side * tw / th)
-    if lw0 * 1.5 > 0.6 * w:
-        lw0 = int(0.4 * w)
-        side = max(int(lw0 * th / tw), 8)
-    ox, oy = 8, 8
-    rects = [(ox, oy, lw0, side)]
-    y = oy + side
-    for k in range(1, n):
-        lh, lw = max(side >> k, 1), max(lw0 >> k, 1)
-        y -= lh
-        rects.append((ox + lw0 + 4, y, lw, lh))
     title, subtitle = "mip pyramid", f"levels 0 ({tw}×{th}) to {n - 1} (1×1)"
     band = title_band(demo, view, title, subtitle)
-    pw = lw0 + lw0 // 2 + 10
-    if labels.enabled:
-        pw = max(pw, labels.size(subtitle, labels.px(view, 0.85))[0] + 6)
-    panel = (x0 + ox - 3, y0 + oy - 3, pw, side + 6 + band)
+    min_pw = labels.size(subtitle, labels.px(view, 0.85))[0] + 6 if labels.enabled else 0
+    lay = pyramid_layout((w, h), (tw, th), n, band, min_pw)
+    demo.drawn["pyramid"] = lay
+    rects = lay.rects
+    panel = (x0 + lay.panel[0], y0 + lay.panel[1], lay.panel[2], lay.panel[3])
     frame.clear(panel, PANEL)
     tinted = demo.values.filter in ("levels", "D")
     for k, (rx, ry, rw, rh) in enumerate(rects):
-        # level k shown at lod k, or coarser where the strip has fewer pixels than the level
-        # has texels (a strip drawn from level k alone would alias like the nearest filter)
-        lod = k + max(0.0, np.log2(max(tw >> k, 1) / rw))
-        draw_texture_window(demo, (x0 + rx, y0 + ry, rw, rh), (0.0, 0.0, 1.0, 1.0), lod,
+        draw_texture_window(demo, (x0 + rx, y0 + ry, rw, rh), (0.0, 0.0, 1.0, 1.0), lay.lods[k],
                             level_color(k) if tinted else None, sampler="trilinear")
     demo.ctx.viewport = view
     pix = ortho_2d(0, w, 0, h)
@@ -129,45 +94,40 @@ def draw_footprint(demo: Any, frame: Frame, view: Rect) -> Rect:
     x0, y0, w, h = view
     labels = demo.labels
     fp = probe_footprint(demo.values, (w, h))
-    side = max(int(min(0.42 * h, 0.34 * w)), 32)
     title = "pixel footprint"
     subtitle = f"D = {fp['D']:.2f}, L = {fp['L']:.3g} texels" if fp["hit"] else "the probe sees the sky"
     entries = [("footprint of the pixel", FOOTPRINT), ("mip filter L×L", MIP_SQUARE),
                ("ripmap 2^D_u × 2^D_v", RIP_RECT)]
     band = title_band(demo, view, title, subtitle)
-    pw, legend_h = side + 6, 0
+    legend_h = min_pw = 0
     if labels.enabled:
         lpx = labels.px(view, 0.9)
         legend_h = len(entries) * labels.size("Mg", lpx)[1] + 10
-        pw = max(pw, max(labels.size(f"■ {e}", lpx)[0] for e, _ in entries) + 12,
-                 labels.size(subtitle, labels.px(view, 0.85))[0] + 8)
-    panel = (x0 + w - pw - 5, y0 + h - side - 11 - band - legend_h, pw, side + 6 + band + legend_h)
-    rect = (panel[0] + (pw - side) // 2, panel[1] + legend_h + 3, side, side)  # the texture window
+        min_pw = max(max(labels.size(f"■ {e}", lpx)[0] for e, _ in entries) + 12,
+                     labels.size(subtitle, labels.px(view, 0.85))[0] + 8)
+    lay = footprint_layout((w, h), fp, (demo.tex.width, demo.tex.height), band, legend_h, min_pw)
+    demo.drawn["footprint"] = lay
+    pw = lay.panel[2]
+    panel = (x0 + lay.panel[0], y0 + lay.panel[1], pw, lay.panel[3])
+    rect = (x0 + lay.rect[0], y0 + lay.rect[1], lay.rect[2], lay.rect[3])
     frame.clear(panel, PANEL)
     labels.title(sized(panel, h), title, subtitle)
     if fp["hit"]:
         labels.legend(sized((panel[0], panel[1], pw, legend_h), h), entries, corner="tl")
     if not fp["hit"]:
         return panel
-    tw, th = demo.tex.width, demo.tex.height
-    dx = np.array([fp["du_dx"], fp["dv_dx"]])
-    dy = np.array([fp["du_dy"], fp["dv_dy"]])
-    reach = max(np.abs(dx).sum() + np.abs(dy).sum(), fp["L"], 2.0 ** fp["D_u"], 2.0 ** fp["D_v"])
-    r = max(0.75 * reach, 6.0)  # half the window, in texels
-    u, v = fp["uv"]
-    uv_rect = (u - r / tw, v - r / th, u + r / tw, v + r / th)
-    lod = max(0.0, np.floor(np.log2(2 * r / side))) if 2 * r > side else 0.0
-    draw_texture_window(demo, rect, uv_rect, lod)
+    draw_texture_window(demo, rect, lay.uv_rect, lay.lod)
     demo.ctx.viewport = rect
+    r = lay.r
     m = ortho_2d(-r, r, -r, r)
-    c = [-0.5 * dx - 0.5 * dy, 0.5 * dx - 0.5 * dy, 0.5 * dx + 0.5 * dy, -0.5 * dx + 0.5 * dy]
-    para = np.array([[*p, 0.0] for p in (*c, c[0])])
-    half_l = 0.5 * fp["L"]
-    hu, hv = 0.5 * 2.0 ** fp["D_u"], 0.5 * 2.0 ** fp["D_v"]
-    demo.lines.draw(m, rect_strip(-half_l, -half_l, 2 * half_l, 2 * half_l), (*MIP_SQUARE, 1.0),
-                    moderngl.LINE_STRIP)
-    demo.lines.draw(m, rect_strip(-hu, -hv, 2 * hu, 2 * hv), (*RIP_RECT, 1.0), moderngl.LINE_STRIP)
-    demo.lines.draw(m, para, (*FOOTPRINT, 1.0), moderngl.LINE_STRIP)
+    shapes = footprint_shapes(fp)
+
+    def strip(poly: np.ndarray) -> np.ndarray:
+        return np.column_stack([poly, np.zeros(len(poly))])
+
+    demo.lines.draw(m, strip(shapes["mip"]), (*MIP_SQUARE, 1.0), moderngl.LINE_STRIP)
+    demo.lines.draw(m, strip(shapes["ripmap"]), (*RIP_RECT, 1.0), moderngl.LINE_STRIP)
+    demo.lines.draw(m, strip(shapes["footprint"]), (*FOOTPRINT, 1.0), moderngl.LINE_STRIP)
     demo.lines.draw(m, np.array([[0.0, 0.0, 0.0]]), (*FOOTPRINT, 1.0), moderngl.POINTS, 5.0)
     return panel
 
@@ -235,4 +195,5 @@ def draw_labels(demo: Any, frame: Frame, view: Rect, probe: tuple[float, float],
     if len(ticks) > room:
         ticks = ticks[::int(np.ceil(len(ticks) / room))]
     frame.clear((left, y0 + 4, right - left, band), PANEL)
+    demo.drawn["colorbar"] = (left - x0, 4, right - left, band)  # view-relative, for explain
     labels.colorbar(rect, colors, lo, hi, quantity, where="bottom", ticks=ticks)

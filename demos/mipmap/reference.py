@@ -29,6 +29,28 @@ LEVEL_COLORS = np.array([
     (0.95, 0.60, 0.70), (0.60, 0.45, 0.30), (0.70, 0.70, 0.70), (0.40, 0.40, 0.40),
     (0.95, 0.95, 0.95), (0.20, 0.20, 0.20)])
 
+def level_color(k: int) -> tuple[float, float, float]:
+    """Level ``k``'s colour (the last one for every level beyond the list)."""
+    return tuple(float(c) for c in LEVEL_COLORS[min(max(k, 0), len(LEVEL_COLORS) - 1)])
+
+
+def d_ramp(d: np.ndarray, q: float) -> np.ndarray:
+    """``palette.glsl``'s ``d_ramp`` on the CPU (the D view and its colour bar): D ``(...)`` → RGB ``(..., 3)``.
+
+    ``D < 0`` (magnification): level 0's colour fades to white, ``mix(c_0, 1, clamp(-D/3, 0, 1))``;
+    ``D ≥ 0``: ``d = min(D, q)``, ``k = ⌊d⌋``, ``mix(c_k, c_{k+1}, d - k)`` (held at ``c_q`` past ``q``).
+    """
+    d = np.asarray(d, dtype=np.float64)
+    n = len(LEVEL_COLORS) - 1
+    t = np.clip(-d / 3.0, 0.0, 1.0)[..., None]
+    below = (1 - t) * LEVEL_COLORS[0] + t
+    dd = np.minimum(np.maximum(d, 0.0), q)
+    k = np.floor(dd).astype(np.int64)
+    f = (dd - k)[..., None]
+    above = (1 - f) * LEVEL_COLORS[np.clip(k, 0, n)] + f * LEVEL_COLORS[np.clip(k + 1, 0, n)]
+    return np.where((d < 0)[..., None], below, above)
+
+
 # --- textures --------------------------------------------------------------------------------
 
 def checkerboard(size: int, squares: int, light: Sequence[int] = (236, 236, 230),

@@ -5,6 +5,7 @@ numpy, no GL (the earth and a user's image are decoded by :mod:`viewer.textures`
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -22,11 +23,21 @@ def texture_image(values: Values) -> np.ndarray:
         return earth_texture()
     if values.texture == "file":
         return image_texture(values.texture_file, power_of_two=True)
-    return checkerboard(values.tex_size, values.squares)
+    return _checker(values.tex_size, values.squares)
+
+
+@lru_cache(maxsize=4)
+def _checker(size: int, squares: int) -> np.ndarray:
+    """:func:`reference.checkerboard`, made once per size (0.7 s at 2048²) and read-only."""
+    img = checkerboard(size, squares)
+    img.flags.writeable = False
+    return img
 
 
 def texture_size(values: Values) -> tuple[int, int]:
     """``(w, h)`` in texels of level 0."""
+    if values.texture == "checker":
+        return values.tex_size, values.tex_size
     h, w = texture_image(values).shape[:2]
     return w, h
 

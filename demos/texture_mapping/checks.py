@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from demos.texture_mapping import reference as ref
+from demos.texture_mapping.frame import frame_image
 from demos.texture_mapping.scene import matrices, mesh_of, texture_image, world_and_clip
 from viewer.check_run import CheckRun
 from viewer.checks import Check, Differs, ImageClose
@@ -67,7 +68,18 @@ def expected_texture(run: CheckRun) -> dict[str, np.ndarray]:
     return {"image": img, "covered": out["covered"], "edge": out["edge"]}
 
 
+def expected_frame(run: CheckRun) -> dict[str, np.ndarray]:
+    """The whole frame on the CPU (labels off): the surface, the probe, the projector's frustum, the inset."""
+    return frame_image(run.values, run.size)
+
+
 SIZE = (160, 120)
+FRAME = {"size": (240, 160), "what": "image"}
+PROJECTOR_VIEW = {"scene": "projector", "cam_yaw": -25.0, "cam_pitch": 28.0, "cam_distance": 6.5}
+_FRAME_WHY = ("the frame the window draws (render(), labels off) into a view offset by (29, 17) in a larger "
+              "framebuffer, against the CPU picture of every pixel (demos/texture_mapping/frame.py): 2/255 for "
+              "GL_LINEAR's 8-bit weights; triangle boundaries, overlay lines and dots, texel and slide borders "
+              "are left out; ")
 UV = {"size": SIZE, "what": "image"}
 TILTED = {"scene": "quad", "tilt": 60.0, "repeat": 2}
 
@@ -103,6 +115,18 @@ CHECKS: tuple[Check, ...] = (
           "GL_NEAREST on the cube: measured identical on every interior pixel (texel boundaries are "
           "not hit at float32 precision here); noperspective gives 54 % over 2/255, swapped uv 38 %",
           params={"scene": "cube", "filter": "nearest", "cam_pitch": 25.0, "cam_distance": 3.4}, **UV),
+    Check("frame_quad", "gpu_frame", expected_frame, ImageClose(2 / 255, 0.001),
+          _FRAME_WHY + "default view: the tilted quad and the inset's texture dimmed to 0.55 (measured 0 pixels "
+          "over; the inset's texture as bgr puts 5.8 % over, dimmed to 0.6 instead 5.9 %)", **FRAME),
+    Check("frame_projector", "gpu_frame", expected_frame, ImageClose(2 / 255, 0.001),
+          _FRAME_WHY + "the slide projector: lit where q_w > 0 and (u, v) in [0, 1]², else the unlit grey, both "
+          "shaded by the face's normal (measured 0 over; lit colour 10 % brighter puts 4.4 % over, the unlit "
+          "green 0.187 12.6 %, the shade's slope 10 % steeper 6.9 %, the face normal from world.zyx 11.4 %)",
+          params=PROJECTOR_VIEW, **FRAME),
+    Check("frame_uv_colour", "gpu_frame", expected_frame, ImageClose(2 / 255, 0.001),
+          _FRAME_WHY + "(u, v)/R as red and green on the cube (measured 0 over; blue 0.3 instead of 0.25 puts "
+          "21.6 % over)", params={"scene": "cube", "interpolation": "uv_colour", "cam_pitch": 25.0,
+                                  "cam_distance": 3.4}, **FRAME),
     Check("projective_uv", "uv_image", expected_uv, ImageClose(1e-4, 0.0),
           "the slide projector's (u, v) = ½ q_xy/q_w + ½ per fragment vs projective_uv of the CPU's "
           "interpolated world points: measured max 7.9e-7; dropping the division by q_w gives 61 % over 1e-4",

@@ -11,21 +11,21 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from demos.texture_mapping import reference as ref
 from demos.texture_mapping.checks import CHECKS
+from demos.texture_mapping.frame import frustum_segments, inset_uv, probe_footprint
 from demos.texture_mapping.inset import PROBE, Inset, Rect, sized
-from demos.texture_mapping.scene import matrices, mesh_of, texture_image, texture_key, uv_range, world_and_clip
+from demos.texture_mapping.scene import matrices, mesh_of, texture_image, texture_key, uv_range
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Step, Story, Updates
 from viewer.draw import Dots, ThickLines, ortho_2d
+from viewer.gl import Target, read_framebuffer, reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, File, Float, Int, ParamError, Schema, Values, Vec
 
+VIEW_OFFSET = (29, 17)  # the frame checks draw into a view this far into a larger target
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
 BG = (0.06, 0.07, 0.09)
 MODES = {"perspective": 0, "affine": 1, "uv_colour": 2}
-_NDC_CORNERS = np.array([[x, y, z] for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)], dtype=np.float64)
-_EDGES = [(0, 1), (2, 3), (0, 2), (1, 3), (4, 5), (6, 7), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)]
 PROJECTOR = {"scene": "projector"}  # where the projector's parameters do anything
 INTERPOLATION_NAMES = {"perspective": "perspective-correct interpolation", "affine": "affine interpolation",
                        "uv_colour": "(u, v) shown as red, green"}
@@ -210,15 +210,10 @@ class TextureMappingDemo(Demo):
         m = matrices(v, (w, h))
         self.ctx.disable(moderngl.DEPTH_TEST)
         if v.scene == "projector":
-            _, shown = ref.projector_matrices(v.projector_yaw, v.projector_pitch, v.projector_distance,
-                                              v.projector_fov, 0.5, v.projector_distance + 2.0)
-            inv = np.linalg.inv(shown @ m["proj_view"])  # the frustum drawn only to just past the scene
-            c = np.hstack([_NDC_CORNERS, np.ones((8, 1))]) @ inv.T
-            c = c[:, :3] / c[:, 3:4]
-            eye = ref.orbit_eye(v.projector_yaw, v.projector_pitch, v.projector_distance)
-            segs = [[c[a], c[b]] for a, b in _EDGES] + [[eye, c[k]] for k in range(4)]
+            segs = frustum_segments(v)  # the frustum drawn only to just past the scene
+            eye = segs[-1, 0]
             self.ctx.enable(moderngl.DEPTH_TEST)
-            self.lines.segments(m["proj"] @ m["view"], np.array(segs), (1.0, 0.85, 0.2, 1.0), 2.5, (w, h))
+            self.lines.segments(m["proj"] @ m["view"], segs, (1.0, 0.85, 0.2, 1.0), 2.5, (w, h))
             self.ctx.disable(moderngl.DEPTH_TEST)
             self.dots.draw(m["proj"] @ m["view"], eye[None], (1.0, 0.85, 0.2, 1.0), 12.0)
         self.probe_uv = self._probe((w, h))
@@ -277,32 +272,17 @@ class TextureMappingDemo(Demo):
 
     def _probe(self, size: tuple[int, int]) -> np.ndarray | None:
         """uv of the probed pixel's centre and its footprint's corners ``(5, 2)``, or ``None``."""
-        v = self.values
-        w, h = size
-        pixel = (v.probe[0] * w, (1 - v.probe[1]) * h)
-        world, clip = world_and_clip(v, size)
-        mesh = mesh_of(v)
-        if v.scene == "projector":
-            m = matrices(v, size)
-            uv, _ = ref.projective_uv(world, m["proj_view"], m["proj_proj"])
-            uv = np.nan_to_num(uv, nan=0.0, posinf=0.0, neginf=0.0)
-        else:
-            uv = mesh.uv
-        with np.errstate(all="ignore"):
-            fp = ref.pixel_footprint(clip, mesh.triangles, uv, size, pixel, v.footprint_px)
-        return fp if fp is not None and np.isfinite(fp).all() else None
+        return probe_footprint(self.values, size)
 
     def _inset_uv(self) -> tuple[np.ndarray, np.ndarray]:
         """Triangle corners in texture space ``(m, 3, 2)`` and the vertices ``(n, 2)``."""
-        v = self.values
-        mesh = mesh_of(v)
-        if v.scene == "projector":
-            m = matrices(v, (1, 1))
-            uv, q_w = ref.projective_uv(mesh.positions, m["proj_view"], m["proj_proj"])
-            uv = np.where((q_w > 1e-6)[:, None], uv, np.nan)
-        else:
-            uv = mesh.uv
-        return uv[mesh.triangles], uv
+        return inset_uv(self.values)
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The triangle, λ, λ', (u, v) and the texture lookup at ``pixel`` (or the inset's texel)."""
+        from demos.texture_mapping.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, self.inset.drawn if self.values.show_inset else None)
 
     # --- input and info ------------------------------------------------------------------------
     def mouse_press(self, x: float, y: float, button: int, size: tuple[int, int]) -> Updates | None:
@@ -333,6 +313,20 @@ class TextureMappingDemo(Demo):
     def uv_image(self, run: CheckRun) -> np.ndarray:
         """The interpolated (u, v) per pixel from an RGBA32F target: ``(h, w, 2)`` float32, top row first."""
         return self._offscreen(run, 1, "f4", 4)[..., :2]
+
+    def gpu_frame(self, run: CheckRun) -> np.ndarray:
+        """The frame as the window draws it (``render``, labels off) into a view at ``VIEW_OFFSET`` of a
+        larger framebuffer: ``(h, w, 3)`` float in [0, 1], top row first."""
+        (ox, oy), (w, h) = VIEW_OFFSET, run.size
+        target = Target(self.ctx, (w + 2 * ox, h + 2 * oy))
+        try:
+            frame = Frame(ctx=self.ctx, target=target.fbo, size=target.size, labels=False, viewport=(ox, oy, w, h))
+            target.use().clear()
+            reset_state(self.ctx)
+            self.render(frame)
+            return read_framebuffer(target.fbo, (ox, oy, w, h)).astype(np.float64) / 255.0
+        finally:
+            target.release()
 
     def textured_image(self, run: CheckRun) -> np.ndarray:
         """The textured surface alone (no overlays): ``(h, w, 3)`` uint8, top row first."""

@@ -31,6 +31,7 @@ class Inset:
 
     def __init__(self, gl: GLResources, lines: ThickLines, dots: Dots, labels: Labels) -> None:
         self.ctx, self.lines, self.dots, self.labels = gl.ctx, lines, dots, labels
+        self.drawn: dict = {}  # the last frame's panel and texture square, view-relative GL pixels
         self.image_prog = gl.program("texture_mapping/image.vert", "texture_mapping/image.frag")
         self.image_vbo = gl.buffer(reserve=6 * 8, dynamic=True)
         self.image_vao = gl.vertex_array(self.image_prog, [(self.image_vbo, "2f", "in_position")])
@@ -63,6 +64,8 @@ class Inset:
         panel = (x0 + w - pw - margin, y0 + h - side - top - bottom - margin, pw, side + top + bottom)
         rect = (panel[0] + pw - side, panel[1] + bottom, side, side)  # the (u, v) square and its pad
         frame.clear(panel, INSET_BG)
+        self.drawn = {"size": (w, h), "rect": (rect[0] - x0, rect[1] - y0, side, side),  # for explain
+                      "panel": (panel[0] - x0, panel[1] - y0, panel[2], panel[3])}
         self.ctx.viewport = rect
         self.ctx.scissor = rect  # projected vertices may fall outside the slide: keep them in the inset
         mvp = ortho_2d(-pad, R + pad, -pad, R + pad)
