@@ -67,3 +67,16 @@ def test_leaked_pipeline_state_does_not_change_the_picture(ctx, shaders, demo_cl
     finally:
         inst.release()
     assert np.array_equal(clean, leaked), "the demo's picture depends on state left by someone else"
+
+
+def test_render_in_view_reads_back_the_offset_view(ctx, shaders):
+    from viewer.render import render_in_view
+
+    inst = instantiate(ctx, Registry().load("color"), shaders)
+    try:
+        own = render_image(ctx, inst.demo, (200, 120), camera=inst.demo.new_camera(), labels=False)
+        offset = render_in_view(ctx, inst.demo, (200, 120), (37, 23), camera=inst.demo.new_camera())
+        assert offset.shape == (120, 200, 3) and offset.max() > 0.2
+        assert np.abs(offset * 255 - own).max() <= 1.0, "the offset view holds the picture, top row first"
+    finally:
+        inst.release()

@@ -13,7 +13,7 @@ import numpy as np
 
 from viewer.camera import OrbitCamera
 from viewer.demo import Demo, Frame
-from viewer.gl import GLResources, Target, reset_state
+from viewer.gl import GLResources, Target, read_framebuffer, reset_state
 from viewer.params import Values
 from viewer.shaders import ShaderLibrary
 
@@ -64,5 +64,25 @@ def render_image(ctx: moderngl.Context, demo: Demo, size: tuple[int, int], time:
     target = Target(ctx, size)
     try:
         return render_frame(ctx, demo, target, time, camera, scale, labels)
+    finally:
+        target.release()
+
+
+def render_in_view(ctx: moderngl.Context, demo: Demo, size: tuple[int, int], offset: tuple[int, int] = (37, 23),
+                   camera: OrbitCamera | None = None, labels: bool = False) -> np.ndarray:
+    """``demo.render`` exactly as the window calls it: into a ``size`` view at ``offset`` pixels inside a
+    larger framebuffer (the window's view never sits at the origin, so a shader that mishandles
+    ``gl_FragCoord`` against its view's origin shows here and not in a frame at (0, 0)); returns
+    the view, ``(h, w, 3)`` float in [0, 1], top row first. An odd offset also moves the 2×2 quads
+    that ``dFdx``/``dFdy`` pair pixels into."""
+    (ox, oy), (w, h) = offset, size
+    target = Target(ctx, (w + 2 * ox, h + 2 * oy))
+    try:
+        kw = {} if camera is None else {"camera": camera}
+        frame = Frame(ctx=ctx, target=target.fbo, size=target.size, labels=labels, viewport=(ox, oy, w, h), **kw)
+        target.use().clear()
+        reset_state(ctx)
+        demo.render(frame)
+        return read_framebuffer(target.fbo, (ox, oy, w, h)).astype(np.float64) / 255.0
     finally:
         target.release()

@@ -32,9 +32,10 @@ from demos.mipmap.scene import (
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Lines, ortho_2d
-from viewer.gl import Target, read_framebuffer, reset_state
+from viewer.gl import read_framebuffer
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, File, Float, Int, ParamError, Schema, Values, Vec
+from viewer.render import render_in_view
 from viewer.textures import as_float_image
 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
@@ -325,16 +326,7 @@ class MipmapDemo(Demo):
     def gpu_frame(self, run: CheckRun) -> np.ndarray:
         """The frame exactly as the window draws it (``render``, labels off) into a view at
         ``VIEW_OFFSET`` of a larger framebuffer; ``(h, w, 3)`` float in [0, 1], top row first."""
-        (ox, oy), (w, h) = VIEW_OFFSET, run.size
-        target = Target(self.ctx, (w + 2 * ox, h + 2 * oy))
-        try:
-            frame = Frame(ctx=self.ctx, target=target.fbo, size=target.size, labels=False, viewport=(ox, oy, w, h))
-            target.use().clear()
-            reset_state(self.ctx)
-            self.render(frame)
-            return read_framebuffer(target.fbo, (ox, oy, w, h)).astype(np.float64) / 255.0
-        finally:
-            target.release()
+        return render_in_view(self.ctx, self, run.size, VIEW_OFFSET)
 
     def gpu_d(self, run: CheckRun) -> np.ndarray:
         """D from dFdx/dFdy in the fragment shader (float32 target), on the CPU's region."""

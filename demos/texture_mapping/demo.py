@@ -18,9 +18,9 @@ from demos.texture_mapping.scene import matrices, mesh_of, texture_image, textur
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Step, Story, Updates
 from viewer.draw import Dots, ThickLines, ortho_2d
-from viewer.gl import Target, read_framebuffer, reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, File, Float, Int, ParamError, Schema, Values, Vec
+from viewer.render import render_in_view
 
 VIEW_OFFSET = (29, 17)  # the frame checks draw into a view this far into a larger target
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
@@ -317,16 +317,7 @@ class TextureMappingDemo(Demo):
     def gpu_frame(self, run: CheckRun) -> np.ndarray:
         """The frame as the window draws it (``render``, labels off) into a view at ``VIEW_OFFSET`` of a
         larger framebuffer: ``(h, w, 3)`` float in [0, 1], top row first."""
-        (ox, oy), (w, h) = VIEW_OFFSET, run.size
-        target = Target(self.ctx, (w + 2 * ox, h + 2 * oy))
-        try:
-            frame = Frame(ctx=self.ctx, target=target.fbo, size=target.size, labels=False, viewport=(ox, oy, w, h))
-            target.use().clear()
-            reset_state(self.ctx)
-            self.render(frame)
-            return read_framebuffer(target.fbo, (ox, oy, w, h)).astype(np.float64) / 255.0
-        finally:
-            target.release()
+        return render_in_view(self.ctx, self, run.size, VIEW_OFFSET)
 
     def textured_image(self, run: CheckRun) -> np.ndarray:
         """The textured surface alone (no overlays): ``(h, w, 3)`` uint8, top row first."""
