@@ -13,62 +13,31 @@ import moderngl
 import numpy as np
 
 from demos.projection.checks import CHECKS
+from demos.projection.picture import Rect, inset_rect, plot_limits, plot_rect, sized, view_layout
 from demos.projection.reference import (
     MARKER_POINTS,
     SCENE_CUBES,
     check_points,
     cube_triangles,
     pipeline,
-    study_lrbt,
     study_matrices,
     visible_markers,
 )
+from demos.projection.world import CAMERA_DEFAULTS, FRUSTUM_EDGES, NDC_CORNERS
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Step, Story
 from viewer.draw import Dots, Lines, grid_lines, ortho_2d
-from viewer.gl import capture
+from viewer.gl import capture, reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, ParamError, Schema, Values, Vec
 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
-_NDC_CORNERS = np.array([[x, y, z] for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)], dtype=np.float64)
-_FRUSTUM_EDGES = [(0, 1), (2, 3), (0, 2), (1, 3), (4, 5), (6, 7), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)]
+OFFSET = (37, 23)  # px: where the checks put the demo's view inside a larger framebuffer, as the window does
 
 # where the frustum parameters act: the l, r, b, t planes, or fov and aspect (both projections use
 # them: orthographic makes a box of the same near-plane rectangle)
 _PLANES = {"frustum": "planes"}
 _FOV = {"frustum": "fov"}
-
-Rect = tuple[int, int, int, int]
-
-
-def sized(rect: Rect, h: int) -> Rect:
-    """``rect`` with the same top-left corner and height ``h``: :class:`~viewer.labels.Labels` sizes
-    text by the rect's height, so the words of a small sub-view get the whole frame's size."""
-    return (rect[0], rect[1] + rect[3] - h, rect[2], h)
-
-
-def view_layout(rect: Rect, show_plot: bool) -> tuple[Rect, Rect, Rect, Rect]:
-    """``(world, side, inset_area, plot_area)`` rectangles (GL's bottom-left origin) inside ``rect``.
-
-    A wide view puts the world view on the left (62 %) and the inset above the plot on the right;
-    a tall one (the window between its panels) puts the world view on top and the inset beside
-    the plot below it, so the camera's picture keeps a useful size either way. ``plot_area`` holds
-    the plot with its title, ticks and axis names (:meth:`ProjectionDemo._depth_plot`).
-    """
-    x0, y0, w, h = rect
-    if w >= 1.2 * h:
-        ww = int(w * 0.62)
-        world, side = (x0, y0, ww, h), (x0 + ww, y0, w - ww, h)
-        inset = (x0 + ww, y0 + h // 2, w - ww, h - h // 2) if show_plot else side
-        plot = (x0 + ww, y0, w - ww, h // 2)
-    else:
-        hb = int(h * 0.42)
-        world, side = (x0, y0 + hb, w, h - hb), (x0, y0, w, hb)
-        inset = (x0, y0, w // 2, hb) if show_plot else side
-        plot = (x0 + w // 2, y0, w - w // 2, hb)
-    return world, side, inset, plot
-
 
 class ProjectionDemo(Demo):
     id = "projection"
@@ -78,7 +47,7 @@ class ProjectionDemo(Demo):
               "orthographic projection", "viewport", "depth precision")
     uses_camera = True
     checks = CHECKS
-    camera_defaults = {"yaw": 72.0, "pitch": 26.0, "distance": 13.5, "target": (0.9, 0.3, 1.2)}
+    camera_defaults = CAMERA_DEFAULTS
     notes = r"""
 A point travels **local → world → view → clip → NDC → window**:
 
@@ -184,7 +153,7 @@ step.
         self.scene_vao = gl.vertex_array(self.scene_prog, [(self.scene_vbo, "3f 3f 3f", "in_position",
                                                             "in_normal", "in_color")])
         self.frustum_prog = gl.program("projection/frustum.vert", "common/thick_lines.geom", "common/thick_lines.frag")
-        segs = np.array([[_NDC_CORNERS[a], _NDC_CORNERS[b]] for a, b in _FRUSTUM_EDGES]).reshape(-1, 3)
+        segs = np.array([[NDC_CORNERS[a], NDC_CORNERS[b]] for a, b in FRUSTUM_EDGES]).reshape(-1, 3)
         colors = np.tile(np.array([1.0, 0.85, 0.2, 1.0]), (len(segs), 1))
         colors[16:] = (1.0, 0.6, 0.15, 1.0)  # edges along depth
         self.frustum_vbo = gl.buffer(np.hstack([segs, colors]).astype("f4"))
@@ -258,13 +227,7 @@ step.
 
         # inset: what the studied camera sees, with its own aspect ratio, centred in its area under
         # its title
-        l, r, b, t = study_lrbt(self.values)
-        aspect = (r - l) / (t - b) if (r > l and t > b) else 1.0
-        ax, ay, aw, ah = inset_area
-        ah = max(ah - title_h + 8, 1)
-        iw, ih = max(aw - 16, 1), max(ah - 16, 1)
-        iw, ih = (iw, max(int(iw / aspect), 1)) if iw / aspect <= ih else (max(int(ih * aspect), 1), ih)
-        inset = (ax + (aw - iw) // 2, ay + (ah - ih) // 2, iw, ih)
+        inset = inset_rect(self.values, inset_area, title_h)
         frame.clear(side, (0.06, 0.06, 0.08))
         frame.clear(inset, (0.16, 0.17, 0.21))
         self.scene_prog.set(u_study=1)
@@ -275,7 +238,10 @@ step.
         self.marker_vbo.write(np.array([[*self.values.point, 0.0]], dtype="f4").tobytes())
         ctx.disable(moderngl.DEPTH_TEST)
         self.marker_vao.render(moderngl.POINTS, vertices=1)
-        labels.title(sized(inset_area, fh), "what the camera sees")
+        inset_title = "what the camera sees"
+        if labels.enabled and labels.size(inset_title, labels.px(sized(inset_area, fh), 1.15))[0] > inset_area[2] - 8:
+            inset_title = "camera's view"  # a narrow inset (the tall layout): the short name
+        labels.title(sized(inset_area, fh), inset_title)
         ctx.viewport = (x0, y0, w, h)
 
         if self.values.show_depth_plot:
@@ -287,17 +253,15 @@ step.
         in [0, far], n and f marked; the title, ticks and axis names take the margins of ``area``."""
         labels = self.labels
         n, far = self.values.near, max(self.values.far, self.values.near * 1.0001)
-        area_h = area[3]
+        plot_area = area
         area = sized(area, frame.rect[3])  # words at the frame's size
         px = labels.px(area, 0.85)  # the tick size axes() uses
         line = labels.size("0", px)[1] if labels.enabled else 2  # labels off: only a small margin
         left = labels.size("0.75", px)[0] + 6 if labels.enabled else 8
-        top = title_h + line + 6
-        bottom = area[1] + area[3] - area_h  # the plot area's real bottom edge
-        rect = (area[0] + left, bottom + 2 * line + 6, area[2] - left - 16, area_h - top - 2 * line - 6)
+        rect = plot_rect(plot_area, frame.rect[3], title_h, line, left)
         if rect[2] < 8 or rect[3] < 8:  # tiny frames: no plot
             return
-        xlim, ylim = (-0.02 * far, 1.02 * far), (-0.05, 1.05)
+        xlim, ylim = plot_limits(self.values)
         self.ctx.viewport = rect
         plot = ortho_2d(*xlim, *ylim)
         frame_lines = np.array([[0, 0, 0], [far, 0, 0], [0, 0, 0], [0, 1, 0],
@@ -322,6 +286,12 @@ step.
         labels.legend(corner, [(f"{near_name}n = {n:g}", (1.0, 0.85, 0.2)),
                                (f"{far_name}f = {far:g}", (1.0, 0.6, 0.15))], corner="tr")
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The point under ``pixel`` through local → world → view → clip → NDC → window, and its colour."""
+        from demos.projection.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera)
+
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
         """The matrices and the followed point at every stage, window coordinates in a ``size`` view."""
         try:
@@ -333,6 +303,42 @@ step.
         return {"matrices": m, "stages": {k: v[0] for k, v in stages.items()}}
 
     # --- checks: GPU sides ---------------------------------------------------------------------
+    def displayed_frame(self, run: CheckRun) -> dict[str, np.ndarray]:
+        """The frame as the window draws it: this demo's ``render`` into a sub-view offset by
+        ``OFFSET`` px inside a larger framebuffer (the window's view sits between its panels), no
+        labels. Returns the inset and the depth plot's rectangle, top row first, RGB uint8."""
+        w, h = run.size
+        ox, oy = OFFSET
+        size = (w + 2 * ox, h + 2 * oy)
+        with self.gl.offscreen(size) as target:
+            target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+            frame = Frame(ctx=self.ctx, target=target.fbo, size=size, camera=self.new_camera(), labels=False,
+                          viewport=(ox, oy, w, h))
+            frame.use()
+            reset_state(self.ctx)
+            self.render(frame)
+            img = target.read(components=3)  # top row first
+
+        def crop(rect: Rect) -> np.ndarray:
+            x, y, rw, rh = rect
+            return img[size[1] - y - rh:size[1] - y, x:x + rw]
+
+        world, _side, inset_area, plot_area = view_layout((ox, oy, w, h), self.values.show_depth_plot)
+        return {"world": crop(world), "inset": crop(inset_rect(self.values, inset_area)),
+                "plot": crop(plot_rect(plot_area, h))}
+
+    def world_pixels(self, run: CheckRun) -> np.ndarray:
+        """The world view of the displayed frame: the scene through the orbit camera, the frustum."""
+        return self.displayed_frame(run)["world"]
+
+    def inset_pixels(self, run: CheckRun) -> np.ndarray:
+        """The inset "what the camera sees" of the displayed frame (scene.vert with u_study = 1)."""
+        return self.displayed_frame(run)["inset"]
+
+    def plot_pixels(self, run: CheckRun) -> np.ndarray:
+        """The depth-precision plot's axes rectangle of the displayed frame (depth_plot.vert)."""
+        return self.displayed_frame(run)["plot"]
+
     def capture_clip(self, run: CheckRun) -> np.ndarray:
         """Clip positions of the scene's vertices, computed in GLSL, captured by transform feedback."""
         pts = check_points()

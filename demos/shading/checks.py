@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from demos.shading import reference as ref
+from demos.shading.layout import view_rects
 from demos.shading.reference import BACKGROUND, check_camera
 from viewer.check_run import CheckRun
 from viewer.checks import Check, Differs, ImageClose
@@ -51,12 +52,28 @@ def expected_phong_highlight(run: CheckRun) -> dict[str, np.ndarray]:
     return {"image": s.image, "ignore": ~(spec > HIGHLIGHT_LEVEL)}
 
 
+def expected_displayed(run: CheckRun) -> dict[str, np.ndarray]:
+    """Both views of the frame on the CPU (the explanations' pictures: each view's mode and reflection,
+    the home camera), side by side as ``displayed_views`` lays them out; silhouettes (every triangle
+    boundary in flat mode) and the lights' markers are edges."""
+    from demos.shading.explain import view_picture
+
+    v = run.values
+    views = [(v.left_mode, v.left_reflection)] + ([(v.right_mode, v.right_reflection)] if v.side_by_side else [])
+    rects = view_rects((0, 0, *run.size), len(views))[1]
+    pics = [view_picture(v, mode, refl, check_camera(), (r[2], r[3])) for (mode, refl), (_, r) in zip(views, rects,
+                                                                                                     strict=True)]
+    stack = np.hstack if len(pics) == 2 and rects[0][1][3] == rects[1][1][3] else np.vstack
+    return {"image": stack([p["shaded"].image for p in pics]), "edge": stack([p["edge"] for p in pics])}
+
+
 CASES: dict[str, dict[str, Any]] = {
     "default": {},
     "ico_glossy": {"mesh": "ico_sphere", "subdivisions": 3, "k_a": 0.05, "k_d": 0.55, "k_s": 0.9,
                    "shininess": 120.0, "shininess_blinn": 480.0, "base_color": (0.2, 0.45, 0.85),
                    "ambient": (1.0, 1.0, 1.0), "light1_pos": (-2.0, 3.0, 4.0), "light1_color": (1.0, 0.9, 0.75),
                    "light2_pos": (4.0, -1.0, 1.0), "light2_color": (0.6, 0.25, 0.25)},
+    "broad": {"k_s": 0.8, "shininess": 1.0, "shininess_blinn": 2.0},  # a highlight over the whole lit side
     "airplane": {"mesh": "airplane", "k_a": 0.2, "k_s": 0.8, "shininess": 12.0, "shininess_blinn": 48.0,
                  "light1_pos": (1.5, 5.0, 3.0), "light2_pos": (-4.0, 2.0, -3.0),
                  "light2_color": (0.4, 0.5, 0.8)},
@@ -65,6 +82,7 @@ MODES = {"flat": ("flat", "phong"), "gouraud": ("gouraud", "phong"), "phong": ("
          "blinn_phong": ("phong", "blinn_phong"), "gouraud_blinn": ("gouraud", "blinn_phong")}
 PLAN = {"default": ("flat", "gouraud", "phong", "blinn_phong"),
         "ico_glossy": ("flat", "gouraud", "phong", "blinn_phong", "gouraud_blinn"),
+        "broad": ("gouraud", "phong", "blinn_phong"),
         "airplane": ("gouraud", "phong", "blinn_phong")}  # its triangles are too small for flat interiors
 SIZES = {"airplane": (320, 240)}  # thin wings: a larger view so that ~3,000 pixels are compared
 
@@ -93,4 +111,15 @@ TEACHING_CHECKS = (
           "triangle size squared; 10/255 is that measured maximum plus one level",
           params={"tessellation": 256, "left_mode": "gouraud"}, size=SIZE),
 )
-CHECKS: tuple[Check, ...] = (*MODE_CHECKS, *TEACHING_CHECKS)
+WHY_DISPLAYED = ("the frame the window shows (both views, each its own program state, in an offset sub-view) "
+                 "against the CPU shading of each view: as the mode checks, interiors within 8-bit rounding; "
+                 "silhouettes (flat: triangle boundaries) and the lights' markers are not counted")
+DISPLAYED_CHECKS = tuple(
+    Check(f"displayed_{name}", "displayed_views", expected_displayed, ImageClose(tol=2 / 255, max_fraction=0.001),
+          WHY_DISPLAYED, params=p, size=size)
+    for name, p, size in (("default", {}, (320, 160)),
+                          ("flat_blinn", {"left_mode": "flat", "right_reflection": "blinn_phong"}, (320, 160)),
+                          ("stacked", {"right_mode": "flat"}, (150, 300)),  # a tall view: one above the other
+                          ("single", {"side_by_side": False, "left_mode": "phong"}, (240, 160)))
+)
+CHECKS: tuple[Check, ...] = (*MODE_CHECKS, *TEACHING_CHECKS, *DISPLAYED_CHECKS)

@@ -15,16 +15,19 @@ import numpy as np
 
 from demos.shading import reference as ref
 from demos.shading.checks import CHECKS
+from demos.shading.layout import view_rects
 from demos.shading.reference import BACKGROUND, CAMERA_DEFAULTS, check_camera
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Step, Story
 from viewer.draw import Lines
+from viewer.gl import reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Color, File, Float, Int, ParamError, Schema, Values, Vec
 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
 DIVIDER = (0.28, 0.3, 0.36)
+OFFSET = (31, 19)  # px: where the displayed-frame check puts the view inside a larger framebuffer
 MODE_CODE = {"flat": 0, "gouraud": 1, "phong": 2}
 LIGHT_CLEARANCE = 1.05  # meshes are scaled into the unit ball; a light must sit outside it
 # Story lights for the 12-segment sphere seen from the home camera, placed along the mirror
@@ -291,12 +294,7 @@ side in a wide window, one above the other in a tall one).
         views = [(v.left_mode, v.left_reflection)]
         if v.side_by_side:
             views.append((v.right_mode, v.right_reflection))
-        n = len(views)
-        stacked = h > w  # a tall view (the window between its panels): one above the other
-        span = h if stacked else w
-        gap = 2 if n > 1 and span >= 64 else 0
-        part = max((span - gap * (n - 1)) // n, 1)
-        frame.clear((x0, y0, w, h), DIVIDER if gap else BACKGROUND)
+        frame.clear((x0, y0, w, h), DIVIDER if len(views) > 1 and max(w, h) >= 64 else BACKGROUND)
         labels = self.labels.begin(frame)
         # a thumbnail (the goldens' 192×108) shows the bare picture: words at a readable size would cover it
         self.labels.enabled = self.labels.enabled and frame.rect[3] >= MIN_LABELLED_HEIGHT
@@ -304,14 +302,9 @@ side in a wide window, one above the other in a tall one).
         # wide view
         band = (labels.size("Gouraud · Phong model", labels.px(frame.rect, 1.15))[1]
                 + labels.size(MODE_WHERE["gouraud"], labels.px(frame.rect, 0.85))[1] + 4) if labels.enabled else 0
-        for k, (mode, reflection) in enumerate(views):
-            size_k = part if k < n - 1 else span - k * (part + gap)
-            if stacked:  # the first view goes on top
-                rect = (x0, y0 + h - k * (part + gap) - size_k, w, size_k)
-            else:
-                rect = (x0 + k * (part + gap), y0, size_k, h)
+        _gap, rects = view_rects((x0, y0, w, h), len(views), band)  # tall: one above the other, first on top
+        for (mode, reflection), (rect, view) in zip(views, rects, strict=True):
             frame.clear(rect, BACKGROUND)
-            view = (rect[0], rect[1], rect[2], max(rect[3] - band, 1)) if rect[3] > 3 * band else rect
             self.ctx.viewport = view
             vp = self._draw_surface(frame.camera, (view[2], view[3]), mode, reflection, v.show_wireframe)
             self._draw_overlays(vp, mode)
@@ -335,12 +328,37 @@ side in a wide window, one above the other in a tall one).
                 self.labels.text(text_rect, name, x + 8 if right else x - 8, y, None,
                                  anchor="cl" if right else "cr")
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """N, L, V, R (or H) and each term of I_p where this view's mode evaluates the model."""
+        from demos.shading.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera)
+
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
         mesh = self._ensure_mesh()
         return {"mesh": mesh.name, "vertices": len(mesh.vertices), "triangles": len(mesh.faces),
                 "lit per frame (Gouraud)": f"{len(mesh.faces) * 3} vertex evaluations"}
 
     # --- checks: the GPU side ------------------------------------------------------------------
+    def displayed_views(self, run: CheckRun) -> np.ndarray:
+        """The frame as the window draws it: ``render`` into a sub-view offset by ``OFFSET`` inside a
+        larger framebuffer (the window's view sits between its panels), the home camera, no labels;
+        the views' surface rectangles side by side (top row first), ``(h, w, 3)`` uint8."""
+        w, h = run.size
+        ox, oy = OFFSET
+        size = (w + 2 * ox, h + 2 * oy)
+        with self.gl.offscreen(size) as target:
+            target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+            frame = Frame(ctx=self.ctx, target=target.fbo, size=size, camera=check_camera(), labels=False,
+                          viewport=(ox, oy, w, h))
+            frame.use()
+            reset_state(self.ctx)
+            self.render(frame)
+            img = target.read(components=3)
+        n = 2 if run.values.side_by_side else 1
+        crops = [img[size[1] - y - vh:size[1] - y, x:x + vw] for _, (x, y, vw, vh) in view_rects((ox, oy, w, h), n)[1]]
+        return np.hstack(crops) if n == 2 and crops[0].shape[0] == crops[1].shape[0] else np.vstack(crops)
+
     def check_view(self, run: CheckRun) -> np.ndarray:
         """One view (the left mode and reflection), no overlays, the home camera; ``(h, w, 3)`` uint8."""
         with self.gl.offscreen(run.size) as target:

@@ -143,6 +143,19 @@ def expected_correct_pixels1(run: CheckRun) -> dict[str, np.ndarray]:
     return {"image": out["image"], "ignore": ~out["covered"]}
 
 
+def expected_displayed(run: CheckRun) -> dict[str, np.ndarray]:
+    """Every view of the frame on the CPU (:func:`demos.transforms.explain.view_picture`: the object,
+    the axis-angle ghost, the reference's matrices, the check camera), laid out as ``displayed_views``;
+    face and silhouette boundaries and every pixel an overlay may cover are edges."""
+    from demos.transforms.explain import view_picture
+
+    v = run.values
+    rects = scene.split((0, 0, *run.size), scene.view_count(v.mode))
+    pics = [view_picture(v, k, scene.check_camera(), (r[2], r[3]), run.size[1] / 540) for k, r in enumerate(rects)]
+    stack = np.hstack if len(pics) == 1 or rects[0][3] == rects[1][3] else np.vstack
+    return {"image": stack([p["image"] for p in pics]), "edge": stack([p["edge"] for p in pics])}
+
+
 # --- the declarations -------------------------------------------------------------------------
 
 CASES: dict[str, dict[str, Any]] = {
@@ -213,4 +226,14 @@ NORMAL_CHECKS = (
           "differs by more than 0.04 on 0.90 of the covered pixels (measured); at least 0.3 means the picture "
           "shows the mistake, not a few edge pixels", params=CASES["normals"], size=PIXEL_SIZE),
 )
-CHECKS: tuple[Check, ...] = (*CAPTURE_CHECKS, *PIXEL_CHECKS, *EULER_CHECKS, *NORMAL_CHECKS)
+WHY_DISPLAYED = ("the frame the window shows (every view, overlays drawn, in an offset sub-view) against the "
+                 "CPU pictures of the explanations: as the pixel checks, interiors within 8-bit rounding; "
+                 "boundaries and every pixel an overlay (grid, axes, frames, rings, paths, normals) may cover "
+                 "are not counted")
+DISPLAYED_CHECKS = tuple(
+    Check(f"displayed_{case}", "displayed_views", expected_displayed, ImageClose(tol=2 / 255, max_fraction=0.001),
+          WHY_DISPLAYED, params=CASES[case], size=size)
+    for case, size in (("order", (480, 320)), ("euler_tilted", (480, 320)), ("axis_angle", (480, 320)),
+                       ("interpolate_long_way", (480, 320)), ("normals", (480, 320)), ("order_steep", (240, 400)))
+)
+CHECKS: tuple[Check, ...] = (*CAPTURE_CHECKS, *PIXEL_CHECKS, *EULER_CHECKS, *NORMAL_CHECKS, *DISPLAYED_CHECKS)

@@ -28,10 +28,11 @@ from demos.transforms.text import NOTES, STORIES
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame
-from viewer.gl import capture
+from viewer.gl import capture, reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, ParamError, Schema, Values, Vec
 
+OFFSET = (29, 17)  # px: where the displayed-frame check puts the view inside a larger framebuffer
 _ANGLES = {"mode": ("order", "euler", "normals")}
 _DEG = "deg"
 
@@ -174,6 +175,12 @@ class TransformsDemo(Demo):
         cos = (used * right).sum(-1) / (np.linalg.norm(used, axis=-1) * np.linalg.norm(right, axis=-1))
         return float(np.degrees(np.arccos(np.clip(cos.min(), -1.0, 1.0))))
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The view's M, the point under ``pixel`` through M, its normal by (M⁻¹)ᵀ, Lambert's colour."""
+        from demos.transforms.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera)
+
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
         v = self.values
         out: dict[str, Any] = {"mode": v.mode}
@@ -248,6 +255,25 @@ class TransformsDemo(Demo):
             self.draw_object(view, cam.projection(w / h) @ cam.view())
             self.ctx.disable(moderngl.DEPTH_TEST)
             return t.read()
+
+    def displayed_views(self, run: CheckRun) -> np.ndarray:
+        """The frame as the window draws it (object, ghost and overlays), ``render`` into a sub-view
+        offset by ``OFFSET`` inside a larger framebuffer, the check camera, no labels; the views side
+        by side (or stacked), top row first, ``(h, w, 3)`` uint8."""
+        w, h = run.size
+        ox, oy = OFFSET
+        size = (w + 2 * ox, h + 2 * oy)
+        with self.gl.offscreen(size) as target:
+            target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+            frame = Frame(ctx=self.ctx, target=target.fbo, size=size, camera=scene.check_camera(), labels=False,
+                          viewport=(ox, oy, w, h))
+            frame.use()
+            reset_state(self.ctx)
+            self.render(frame)
+            img = target.read(components=3)
+        crops = [img[size[1] - y - vh:size[1] - y, x:x + vw]
+                 for x, y, vw, vh in scene.split((ox, oy, w, h), scene.view_count(run.values.mode))]
+        return np.hstack(crops) if len(crops) == 1 or crops[0].shape[0] == crops[1].shape[0] else np.vstack(crops)
 
     def pixels_view0(self, run: CheckRun) -> np.ndarray:
         return self.pixels(run, 0)
