@@ -83,3 +83,17 @@ def test_a_legend_names_a_dark_series_in_the_text_colour(ctx, drawn):
     assert swatch.any(), "a swatch in the series' colour"
     assert np.nonzero(swatch)[1].max() < np.nonzero(bright)[1].min(), "the swatch sits before the name"
     assert np.nonzero(bright)[1].max() > 280, "right-aligned in the top-right corner"
+
+
+def test_a_title_too_wide_for_its_view_shrinks_then_elides(ctx, drawn):
+    gl, labels = drawn
+    with gl.offscreen((400, 100)) as t:
+        labels.begin(Frame(ctx=ctx, target=t.fbo, size=(400, 100)))
+        long = "normals interpolated, lit at every pixel of the triangle"
+        text, px = labels.fit(long, 16, 150)
+        assert labels.size(text, px)[0] <= 150 and text.endswith("…") and px >= 13
+        assert labels.fit("Phong", 16, 150) == ("Phong", 16), "a title that fits is left alone"
+        sub = (0, 0, 150, 100)
+        labels.title(sub, "Phong", long)
+        img = t.read()
+    assert not img[:, 152:].any(), "nothing spills out of a narrow sub-view"

@@ -190,11 +190,32 @@ class Labels:
         if not self.enabled:
             return 0
         px = px or self.px(rect, 1.15)
-        _, h = self.text(rect, text, rect[2] / 2, 4, px, anchor="tc")
+        room = rect[2] - 8
+        text, tpx = self.fit(text, px, room)
+        _, h = self.text(rect, text, rect[2] / 2, 4, tpx, anchor="tc")
         if subtitle:
-            _, h2 = self.text(rect, subtitle, rect[2] / 2, 4 + h, max(int(px * 0.75), 7), DIM, anchor="tc")
+            subtitle, spx = self.fit(subtitle, max(int(px * 0.75), 7), room)
+            _, h2 = self.text(rect, subtitle, rect[2] / 2, 4 + h, spx, DIM, anchor="tc")
             h += h2
         return h + 4
+
+    def fit(self, text: str, px: int, width: float, smallest: float = 0.8) -> tuple[str, int]:
+        """``text`` and a size at which it fits ``width`` pixels: the size shrunk down to ``smallest`` ×
+        ``px`` (never below 7 px), then whole words dropped from the end for an ellipsis, so a title
+        in a narrow sub-view neither overlaps its neighbour nor runs off the picture."""
+        floor = max(round(px * smallest), 7)
+        size = px
+        while size > floor and self.size(text, size)[0] > width:
+            size -= 1
+        if self.size(text, size)[0] <= width:
+            return text, size
+        words = text.split(" ")
+        while len(words) > 1:
+            words.pop()
+            short = " ".join(words).rstrip(",;:·—-") + "…"
+            if self.size(short, size)[0] <= width:
+                return short, size
+        return words[0], size
 
     def legend(self, rect: Rect, entries: Sequence[tuple[str, Sequence[float]]], corner: str = "tr",
                px: int | None = None) -> None:
