@@ -833,3 +833,24 @@ def test_the_ui_cache_composites_what_drawing_directly_draws(drv):
     finally:
         app.window.swap = swap
         cache.enabled = True
+
+
+def test_long_titles_are_elided_to_the_panel_and_keep_a_tooltip(drv):
+    from viewer.ui.context import elided
+
+    app, got = drv.app, {}
+    draw = app.catalog.draw
+
+    def draw_and_measure(ui, current):
+        long = "Bézier curves, B-splines and spline interpolation, de Casteljau and de Boor"
+        shown = elided(long, 120.0)
+        got.update(shown=shown, w=drv.imgui.calc_text_size(shown).x, short=elided("Ray tracing", 120.0))
+        return draw(ui, current)
+
+    app.catalog.draw = draw_and_measure
+    try:
+        drv.frames(1)
+    finally:
+        app.catalog.draw = draw
+    assert got["shown"].endswith("…") and got["w"] <= 120.0 and got["shown"].startswith("Bézier")
+    assert got["short"] == "Ray tracing", "a title that fits is left alone"

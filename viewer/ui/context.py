@@ -71,6 +71,22 @@ def text_color_hex() -> str:
     return "#{:02x}{:02x}{:02x}".format(*(round(255 * c) for c in (col.x, col.y, col.z)))
 
 
+def elided(text: str, width: float) -> str:
+    """``text`` cut to fit ``width`` (imgui units, the current font) with an ellipsis: a demo title or a
+    story step in a narrow panel ends in "…" instead of under the scroll bar (the caller shows the
+    whole text as a tooltip)."""
+    if width <= 0 or imgui.calc_text_size(text).x <= width:
+        return text
+    lo, hi = 0, len(text)
+    while lo < hi:  # the longest prefix that fits with the ellipsis
+        mid = (lo + hi + 1) // 2
+        if imgui.calc_text_size(text[:mid].rstrip() + "…").x <= width:
+            lo = mid
+        else:
+            hi = mid - 1
+    return text[:lo].rstrip() + "…"
+
+
 def tooltip(text: str, disabled: bool = False) -> None:
     """A wrapped tooltip on the last item (``disabled``: also when that item is disabled)."""
     flags = imgui.HoveredFlags_.delay_short | (imgui.HoveredFlags_.allow_when_disabled if disabled else 0)

@@ -11,7 +11,7 @@ from imgui_bundle import imgui
 
 from viewer.session import LiveDemo
 from viewer.start import story_values
-from viewer.ui.context import UIContext, tooltip
+from viewer.ui.context import UIContext, elided, tooltip
 from viewer.ui.layout import Layout
 
 CAPTION_PX = 30.0
@@ -105,9 +105,13 @@ class Lecture:
             return
         names = list(cls.stories)
         for name in names:
-            if imgui.radio_button(f"{cls.stories[name].title}##{name}", self.story == name):
+            title = cls.stories[name].title
+            shown = elided(title, imgui.get_content_region_avail().x - imgui.get_frame_height()
+                           - imgui.get_style().item_inner_spacing.x)
+            if imgui.radio_button(f"{shown}##{name}", self.story == name):
                 self.start(live, name)
             ui.track(f"story:{name}")
+            tooltip(f"{title}  (--story {name})")
         if self.story is None:
             imgui.text_disabled("pick a story, or press Right / Page Down")
             return
@@ -127,7 +131,11 @@ class Lecture:
             self.start(live, None)
         steps = cls.stories[self.story].steps
         for i, step in enumerate(steps):
-            clicked, _ = imgui.selectable(f"{i + 1}. {step.caption}##step{i}", i == self.step)
+            line = f"{i + 1}. {step.caption}"
+            shown = elided(line, imgui.get_content_region_avail().x)
+            clicked, _ = imgui.selectable(f"{shown}##step{i}", i == self.step)
+            if shown != line:
+                tooltip(line)
             if clicked:
                 self.go_to(live, i)
         if self.error:

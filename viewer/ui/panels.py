@@ -13,7 +13,7 @@ from viewer.demo import Demo
 from viewer.registry import Registry
 from viewer.reloading import ReloadRecord
 from viewer.session import LiveDemo
-from viewer.ui.context import UIContext, text_color_hex, tooltip
+from viewer.ui.context import UIContext, elided, text_color_hex, tooltip
 from viewer.ui.layout import Layout
 
 # --- demo picker ---------------------------------------------------------------------------------
@@ -64,11 +64,13 @@ class Catalog:
                 failed = demo_id in self.errors
                 if failed:
                     imgui.push_style_color(imgui.Col_.text, ui.error_color)
-                clicked, _ = imgui.selectable(f"{title}##{demo_id}", demo_id == current)
+                shown = elided(title, imgui.get_content_region_avail().x)
+                clicked, _ = imgui.selectable(f"{shown}##{demo_id}", demo_id == current)
                 if failed:
                     imgui.pop_style_color()
                 ui.track(f"demo:{demo_id}")
-                tooltip(self.errors.get(demo_id, f"cglab run {demo_id}"))
+                whole = f"{title}\n" if shown != title else ""
+                tooltip(self.errors.get(demo_id, f"{whole}cglab run {demo_id}"))
                 if clicked and demo_id != current:
                     chosen = demo_id
         if not self.complete:
