@@ -15,9 +15,62 @@ import numpy as np
 
 from demos.bezier import reference as cpu
 from demos.bezier import scene
+from demos.bezier.displayed import displayed_editor
+from demos.bezier.displayed_surface import displayed_surface
 from demos.bezier.schema import SCHEMA
+from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
-from viewer.checks import Check, MaxRelativeError
+from viewer.checks import Check, ImageClose, MaxRelativeError
+from viewer.demo import Frame
+from viewer.gl import Target, read_framebuffer, reset_state
+
+VIEW_OFFSET = (37, 11)  # where the view sits in the larger target (x, y, GL's bottom-left): x != y
+
+
+def _render_offset(run: CheckRun, camera: OrbitCamera) -> np.ndarray:
+    """The demo's frame as the window draws it: ``render`` into the sub-view ``VIEW_OFFSET`` of a
+    larger target; that sub-view read back, ``(h, w, 3)`` uint8, top row first."""
+    w, h = run.size
+    ox, oy = VIEW_OFFSET
+    target = Target(run.ctx, (w + ox + 9, h + oy + 5))
+    try:
+        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=camera, labels=False,
+                      viewport=(ox, oy, w, h))
+        frame.use()
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        reset_state(run.ctx)
+        run.demo.render(frame)
+        return read_framebuffer(target.fbo, (ox, oy, w, h))
+    finally:
+        target.release()
+
+
+def gpu_displayed(run: CheckRun) -> np.ndarray:
+    """The view with the demo's own camera (:func:`_render_offset`)."""
+    return _render_offset(run, run.demo.new_camera())
+
+
+# zoomed in to 1 unit from the net's centre (the mouse wheel goes down to 0.05): net points lie behind the eye
+CLOSE = {**scene.CAMERA, "distance": 1.0}
+
+
+def gpu_displayed_close(run: CheckRun) -> np.ndarray:
+    """The surface view through the zoomed-in camera :data:`CLOSE`."""
+    return _render_offset(run, OrbitCamera(**CLOSE))
+
+
+def expected_close(run: CheckRun) -> dict[str, np.ndarray]:
+    """The shaded surface through :data:`CLOSE`: clipped at the near plane, net segments with an end
+    behind the eye not drawn."""
+    return displayed_surface(run.values, run.size, OrbitCamera(**CLOSE))
+
+
+def expected_displayed(run: CheckRun) -> dict[str, np.ndarray]:
+    """The editor's thick lines composited on the CPU (:func:`.displayed.displayed_editor`), or in
+    surface mode the shaded surface (:func:`.displayed_surface.displayed_surface`, the demo's camera)."""
+    if run.values.mode == "surface":
+        return displayed_surface(run.values, run.size, OrbitCamera(**scene.CAMERA))
+    return displayed_editor(run.values, run.size)
 
 
 def expected_curves(run: CheckRun) -> np.ndarray:
@@ -31,6 +84,20 @@ def expected_surface(run: CheckRun) -> np.ndarray:
     """The surface at the ``(N + 1)²`` grid vertices from :func:`bezier_surface`, ``(k, 3)`` float64."""
     uv = scene.surface_grid(run.values.mesh_uv)
     return cpu.bezier_surface(scene.effective_net(run.values), uv[:, 0], uv[:, 1])
+
+
+def expected_normals(run: CheckRun) -> np.ndarray:
+    """The unit normals at the ``(N + 1)²`` grid vertices from :func:`surface_normal`, ``(k, 3)`` float64."""
+    uv = scene.surface_grid(run.values.mesh_uv)
+    return cpu.surface_normal(scene.effective_net(run.values), uv[:, 0], uv[:, 1])
+
+
+def collapsed_net() -> list[list[float]]:
+    """The default net with ``k_10 = k_00`` exactly: ``S_u = 3 (k_10 - k_00) = 0`` at ``(u, v) = (0, 0)``,
+    so the normal there is the shader's fallback."""
+    net = [list(p) for p in scene.default_net()]
+    net[4] = list(net[0])
+    return net
 
 
 CURVE_CASES: dict[str, dict[str, Any]] = {
@@ -48,7 +115,10 @@ CURVE_CASES: dict[str, dict[str, Any]] = {
     "bspline_clamped_p6": {"mode": "bspline", "points": scene.DEGREE10_POINTS, "knots": "clamped", "p": 6,
                            "selected": 7, "segments": 200},
     "bspline_clamped_one_segment": {"mode": "bspline", "points": scene.CUBIC_POINTS, "knots": "clamped", "p": 3},
+    "bspline_clamped_p7": {"mode": "bspline", "points": scene.DEGREE10_POINTS, "knots": "clamped", "p": scene.MAX_P,
+                           "selected": 2, "segments": 200},
     "interp_natural": {"mode": "interpolation", "bc": "natural", "segments": 256},
+    "interp_even_nodes": {"mode": "interpolation", "nodes": scene.runge_nodes(10), "segments": 256},
     "interp_clamped": {"mode": "interpolation", "bc": "clamped", "slope_start": 2.0, "slope_end": -1.0,
                        "segments": 256},
 }
@@ -95,4 +165,36 @@ CHECKS: tuple[Check, ...] = (
     *(Check(name, "capture_surface", expected_surface, MaxRelativeError(1e-5, scale=control_size(p)),
             WHY["surface"], params=p, size=(64, 64), what="buffer")
       for name, p in SURFACE_CASES.items()),
+    *(Check(f"normals_{name}", "capture_normals", expected_normals, MaxRelativeError(1e-4, scale=1.0),
+            "unit normals, float32 cross product and normalize: measured " + measured + "; 1e-4 fails a "
+            "normal off by 0.1 in one component or S_u and S_v swapped (the normal flipped, error 2)",
+            params=p, size=(64, 64), what="buffer")
+      for name, p, measured in (
+          ("surface", {"mode": "surface"}, "2e-7"),
+          ("degenerate_corner", {"mode": "surface", "net": collapsed_net()},
+           "2e-7; at (0, 0) S_u = 0 exactly, on both sides, so the normal is the fallback (0, 1, 0)"),
+      )),
+    *(Check(f"displayed_{name}", gpu_displayed, expected_displayed, ImageClose(1.5 / 255, 0.0),
+            "the editor as the window draws it (thick_lines.geom's quads of the GPU-evaluated curves, the "
+            "polygons and levels, blended in an RGBA8 target) in an offset sub-view against the same quads "
+            "on the CPU; pixel centres within 0.05 px of a quad's side (1/256-px snapping, float32 "
+            "positions ~1e-4 px) and the dots and 1-px lines drawn over them are ignored; measured 0 of "
+            "the rest differ by more than 1/255: " + why, params=p, size=(720, 480))
+      for name, p, why in (
+          ("bezier", {}, "the default curve, control polygon and de Casteljau levels at t"),
+          ("interpolation", {"mode": "interpolation"}, "Runge's function (translucent: each overlap at a "
+           "join blends twice), the spline and the oscillating polynomial with sharp joins"),
+          ("bspline", {"mode": "bspline", "selected": 3, "show_hull": True},
+           "the B-spline, the support of P_3 (7 px), de Boor's levels and the hull's fill"),
+      )),
+    Check("displayed_surface", gpu_displayed, expected_displayed, ImageClose(2.5 / 255, 0.0005),
+          "the surface as the window draws it (surface.vert's normals, surface.frag's two-sided Lambert "
+          "and iso-lines) in an offset sub-view against viewer.raster's perspective-correct interpolation "
+          "of the same mesh; only pixels clearly on an iso-line or clearly off one are compared (fwidth is "
+          "estimated), the silhouette and the net drawn over it are ignored; a 10 % error in the shading "
+          "or lines that vanish fail", params={"mode": "surface"}, size=(720, 480)),
+    Check("displayed_surface_close", gpu_displayed_close, expected_close, ImageClose(2.5 / 255, 0.0005),
+          "as displayed_surface, zoomed in so that net points lie behind the eye: the near plane clips the "
+          "surface and thick_lines.geom must drop the net segments with an end behind the eye (drawn, "
+          "they would smear across the view)", params={"mode": "surface"}, size=(480, 320)),
 )

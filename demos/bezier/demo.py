@@ -44,7 +44,7 @@ class BezierDemo(Demo):
               "degree elevation", "convex hull", "meshing in parameter space", "piecewise curves",
               "Bézier surface", "B-splines", "de Boor", "cubic spline interpolation", "Runge's phenomenon")
     uses_camera = True
-    camera_defaults = {"yaw": 35.0, "pitch": 32.0, "distance": 5.2, "target": (0.0, 0.15, 0.0)}
+    camera_defaults = scene.CAMERA
     notes = NOTES
     stories = STORIES
 
@@ -69,6 +69,7 @@ class BezierDemo(Demo):
         self.sample_prog = gl.program("bezier/curve.vert", "bezier/sample.frag")
         self.surface_prog = gl.program("bezier/surface.vert", "bezier/surface.frag")
         self.surface_capture = gl.program("bezier/surface.vert", varyings=["out_position"])
+        self.normal_capture = gl.program("bezier/surface.vert", varyings=["v_normal"])
         self.overlays = Overlays(gl)
         self.thick, self.dots, self.lines = self.overlays.thick, self.overlays.dots, self.overlays.lines
         self._t_n = -1
@@ -103,7 +104,8 @@ class BezierDemo(Demo):
             self._uv_idx = self.gl.buffer(scene.grid_triangles(n))
             self._uv = {"draw": self.gl.vertex_array(self.surface_prog, [(self._uv_buf, "2f", "in_uv")],
                                                      self._uv_idx),
-                        "capture": self.gl.vertex_array(self.surface_capture, [(self._uv_buf, "2f", "in_uv")])}
+                        "capture": self.gl.vertex_array(self.surface_capture, [(self._uv_buf, "2f", "in_uv")]),
+                        "normals": self.gl.vertex_array(self.normal_capture, [(self._uv_buf, "2f", "in_uv")])}
             self._uv_n = n
         return self._uv
 
@@ -231,6 +233,12 @@ class BezierDemo(Demo):
         self.dots.draw(mvp, flat, colors, sizes)
         self.labels.title(view, *words.editor_title(v))
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The nearest curve point, the de Casteljau / de Boor construction there, the pixel's colour."""
+        from demos.bezier.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size)
+
     # --- mouse (demos.bezier.editing computes the updates) -----------------------------------------
     def _surface_mvp(self, size: tuple[int, int]) -> np.ndarray:
         cam = self._camera if self._camera is not None else self.new_camera()
@@ -302,3 +310,10 @@ class BezierDemo(Demo):
         n = run.values.mesh_uv
         self.surface_capture.write_array("u_net", scene.effective_net(run.values).reshape(16, 3))
         return capture(self._uv_vaos(n)["capture"], (n + 1) ** 2, 3)
+
+    def capture_normals(self, run: CheckRun) -> np.ndarray:
+        """The vertex shader's normals ``v_normal`` (what surface.frag shades with) at the
+        ``(N + 1)²`` grid vertices: ``(k, 3)``."""
+        n = run.values.mesh_uv
+        self.normal_capture.write_array("u_net", scene.effective_net(run.values).reshape(16, 3))
+        return capture(self._uv_vaos(n)["normals"], (n + 1) ** 2, 3)

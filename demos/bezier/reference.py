@@ -272,3 +272,16 @@ def bezier_surface_derivatives(net: np.ndarray, u: np.ndarray, v: np.ndarray) ->
     du = (k.shape[0] - 1) * np.diff(k, axis=0)
     dv = (k.shape[1] - 1) * np.diff(k, axis=1)
     return bezier_surface(du, u, v), bezier_surface(dv, u, v)
+
+
+def surface_normal(net: np.ndarray, u: np.ndarray, v: np.ndarray, eps: float = 1e-12) -> np.ndarray:
+    r"""The unit normal :math:`\hat n = (S_v \times S_u) / |S_v \times S_u|` (the side ``u`` along
+    ``x`` and ``v`` along ``z`` make ``+y``), ``(k, 3)`` float64; where :math:`|S_v \times S_u| \le`
+    ``eps`` (a degenerate corner: a collapsed net edge) it is :math:`(0, 1, 0)`, as surface.vert does."""
+    su, sv = bezier_surface_derivatives(net, u, v)
+    n = np.cross(sv, su).reshape(-1, 3)
+    length = np.linalg.norm(n, axis=1)
+    out = np.tile(np.array([0.0, 1.0, 0.0]), (len(n), 1))
+    ok = length > eps
+    out[ok] = n[ok] / length[ok, None]
+    return out

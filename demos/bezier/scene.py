@@ -22,6 +22,7 @@ from demos.bezier import reference_spline as splines
 MAX_CTRL = 32  # GLSL control-point arrays (llvmpipe miscomputes local arrays over 32; control.glsl)
 MAX_P = 7  # highest B-spline degree
 MAX_NODES = 32  # interpolation nodes
+CAMERA = {"yaw": 35.0, "pitch": 32.0, "distance": 5.2, "target": (0.0, 0.15, 0.0)}  # the surface view's orbit camera
 
 # --- defaults ------------------------------------------------------------------------------------
 

@@ -3,12 +3,17 @@
 Every GPU side (the demo's ``gpu_*`` methods, named here as strings) draws from the parameters
 alone (corner positions and depths as vertex data, the line's end cells as a uniform); every CPU
 side is :mod:`demos.rasterization.reference` on the same values. Images are top row first.
+
+The displayed path: ``displayed_*`` render the demo's own frame (``render``: the cell passes, then
+``magnify.frag`` with the window's uniforms) into an offset sub-view of a larger target, as the
+window places its view, against :func:`.displayed.magnified` (overlays masked).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from demos.rasterization.displayed import magnified
 from demos.rasterization.reference import (
     STAR_GRID,
     bresenham_mask,
@@ -21,6 +26,33 @@ from demos.rasterization.scene import colors, depths, grid_size, sampling, star_
 from demos.rasterization.story import SQUARE, TIE
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, ImageClose
+from viewer.demo import Frame
+from viewer.gl import Target, read_framebuffer, reset_state
+
+VIEW_OFFSET = (37, 11)  # where the view sits in the larger target (x, y, GL's bottom-left): x != y
+
+
+def gpu_displayed(run: CheckRun) -> np.ndarray:
+    """The demo's frame as the window draws it: ``render`` into the sub-view ``VIEW_OFFSET`` of a
+    larger target; that sub-view read back, ``(h, w, 3)`` uint8, top row first."""
+    w, h = run.size
+    ox, oy = VIEW_OFFSET
+    target = Target(run.ctx, (w + ox + 9, h + oy + 5))
+    try:
+        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=run.demo.new_camera(),
+                      labels=False, viewport=(ox, oy, w, h))
+        frame.use()
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        reset_state(run.ctx)
+        run.demo.render(frame)
+        return read_framebuffer(target.fbo, (ox, oy, w, h))
+    finally:
+        target.release()
+
+
+def expected_displayed(run: CheckRun) -> dict[str, np.ndarray]:
+    """``magnify.frag`` over the CPU cell pictures, the overlays masked."""
+    return magnified(run.values, run.size)
 
 
 def expected_count(run: CheckRun) -> np.ndarray:
@@ -110,4 +142,21 @@ CHECKS = (
            "CPU's), resolved by adding 1/S in float32: measured error 0, so 1/255 is pure headroom; "
            "dropping the offset puts 8-13 % of the cells over it, a resolve weight of 1.02/S 34 %"),
           params={**_SS, "samples": "16 rotated"}, size=(24, 16)),
+    *(Check(f"displayed_{name}", gpu_displayed, expected_displayed, ImageClose(2 / 255, 0.0005),
+            "the magnified view as the window shows it, in an offset sub-view (a dropped, added or "
+            "swapped origin moves every cell): " + why, params=params, size=(400, 280))
+      for name, (params, why) in {
+          "coverage": ({}, "A and B in their label colours over the empty-cell checker"),
+          "edge_ties": ({**SQUARE, "show": "E0"}, "E_0's sign per cell, its horizontal edge through 11 "
+                        "centres, where E_0 = 0 exactly (yellow, neither inside nor outside)"),
+          "edge_slanted": ({"show": "E2"}, "E_2's sign per cell along a slanted edge"),
+          "barycentric": ({"show": "barycentric"}, "Σ λ_i c_i per covered cell"),
+          "depth": ({"show": "depth"}, "the label colour times mix(0.12, 1.2, 1 - z_w)"),
+          "supersample": ({**_SS, "samples": "4 rotated"}, "the resolved coverage as grey levels"),
+          "line": ({"show_triangles": False, "show_line": True, "line_mode": "both", "grid_w": 8, "grid_h": 6,
+                    "line": [[0.5, 1.5], [7.5, 4.5]]},
+                   "Bresenham's inset squares and GL_LINES' frames on 8 × 6 cells of 40 px (the frames are 4 "
+                   "px wide; GL_LINES' cells: Bresenham's less the last for this left-to-right shallow line, "
+                   "measured on llvmpipe)"),
+      }.items()),
 )

@@ -4,6 +4,11 @@ GPU side: ``gpu_labels`` (the demo's fragment shader ``shaders/voronoi/labels.fr
 ``nearest.glsl`` the cells are drawn with) into an integer target. CPU side: the distinct sites'
 nearest-site labels in float64 (:func:`demos.voronoi.reference.nearest_sites`), with the
 near-tie pixels masked.
+
+The displayed path: ``displayed_*`` render the demo's own frame (``render``, the cells program
+with the window's uniforms) into an offset sub-view of a larger target, as the window places
+its view, and compare the site square's cell colours with :func:`.displayed.displayed_square`
+(the overlays and cell borders masked).
 """
 
 from __future__ import annotations
@@ -12,9 +17,14 @@ from typing import Any
 
 import numpy as np
 
-from demos.voronoi.reference import TIE_EPS, nearest_sites, site_set, triangulate
+from demos.voronoi.displayed import displayed_square, nearest_two
+from demos.voronoi.reference import TIE_EPS, nearest_sites, pixel_centres, site_set, triangulate
 from viewer.check_run import CheckRun
-from viewer.checks import Agreement, Check
+from viewer.checks import Agreement, Check, ImageClose
+from viewer.demo import Frame
+from viewer.gl import Target, read_framebuffer, reset_state
+
+VIEW_OFFSET = (37, 11)  # where the view sits in the larger target (x, y, GL's bottom-left): x != y
 
 
 def expected_labels(run: CheckRun) -> dict[str, np.ndarray]:
@@ -23,6 +33,38 @@ def expected_labels(run: CheckRun) -> dict[str, np.ndarray]:
     tri = triangulate(site_set(run.values))
     labels, gap = nearest_sites(tri.points[tri.kept], run.size)
     return {"image": labels, "ignore": gap < TIE_EPS}
+
+
+def lowest_index_labels(run: CheckRun) -> dict[str, np.ndarray]:
+    """CPU labels by brute force, ``argmin`` taking the lowest index on an exact tie (float64
+    distance gap exactly 0), as the shader's strict ``<`` does; near ties that are not exact ignored."""
+    tri = triangulate(site_set(run.values))
+    _, gap = nearest_sites(tri.points[tri.kept], run.size)
+    i, _, _ = nearest_two(tri.points[tri.kept], pixel_centres(run.size))
+    return {"image": i.astype(np.int64), "ignore": (gap < TIE_EPS) & (gap > 0)}
+
+
+def gpu_displayed(run: CheckRun) -> np.ndarray:
+    """The demo's frame as the window draws it: ``render`` into the sub-view ``VIEW_OFFSET`` of a
+    larger target; that sub-view read back, ``(h, w, 3)`` uint8, top row first."""
+    w, h = run.size
+    ox, oy = VIEW_OFFSET
+    target = Target(run.ctx, (w + ox + 9, h + oy + 5))
+    try:
+        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=run.demo.new_camera(),
+                      labels=False, viewport=(ox, oy, w, h))
+        frame.use()
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        reset_state(run.ctx)
+        run.demo.render(frame)
+        return read_framebuffer(target.fbo, (ox, oy, w, h))
+    finally:
+        target.release()
+
+
+def expected_displayed(run: CheckRun) -> dict[str, np.ndarray]:
+    """The site square's cell colours (CPU), overlays and borders ignored."""
+    return displayed_square(run.values, run.size)
 
 
 CHECK_CASES: dict[str, tuple[dict[str, Any], tuple[int, int]]] = {
@@ -61,4 +103,27 @@ CHECKS: tuple[Check, ...] = tuple(
     Check(f"labels_{name}", "gpu_labels", expected_labels, Agreement(0.999), WHY[name],
           params=params, size=size, what="labels")
     for name, (params, size) in CHECK_CASES.items()
+)
+
+_DISPLAYED = ("the 8-bit cell colours times a float32 shade factor round to within 0.5/255 of the "
+              "float64 reference, so 1.5/255 leaves room for the shader's rounding and none for a wrong "
+              "cell, colour channel or shade; ")
+DISPLAYED_CASES: dict[str, tuple[dict[str, Any], tuple[int, int], str]] = {
+    "few": ({"layout": "random", "n": 5, "seed": 7, "show": "voronoi", "show_plots": False}, (300, 220),
+            "5 sites leave pixels up to 0.35 from their site, where the shading darkens by the full "
+            "u_shade = 0.12 (a 10 % error in it is 3/255); the offset view (37, 11) moves every cell "
+            "if the sub-view origin is dropped, added or swapped"),
+    "default": ({"show_plots": False}, (320, 240),
+                "the default view (24 sites, triangulation, smallest-angle tint) in the offset view"),
+}
+CHECKS = (
+    *CHECKS,
+    Check("labels_grid_lowest_index", "gpu_labels", lowest_index_labels, Agreement(0.999),
+          "the 4×4 lattice on 126 px puts 500 pixel centres exactly on bisectors in float32 and "
+          "float64 alike: the shader's strict '<' gives them to the lowest site index, as argmin "
+          "does; near (not exact) ties are ignored as in the other label checks",
+          params=CHECK_CASES["grid_ties"][0], size=CHECK_CASES["grid_ties"][1], what="labels"),
+    *(Check(f"displayed_{name}", gpu_displayed, expected_displayed, ImageClose(1.5 / 255, 0.0005),
+            _DISPLAYED + why, params=params, size=size, what="image")
+      for name, (params, size, why) in DISPLAYED_CASES.items()),
 )

@@ -281,6 +281,12 @@ class VoronoiDemo(Demo):
         self.wide.segments(mvp, frame_box, (0.5, 0.52, 0.58, 1.0), max(1.0, 2.0 * lw), size)
         self.ring = 2.0
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The nearest site, the runner-up, their bisector and the cell colour under ``pixel``."""
+        from demos.voronoi.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size)
+
     # --- numbers for the UI ----------------------------------------------------------------------
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
         """Site counts, messages, the flip state and the minimum angles (degrees)."""
