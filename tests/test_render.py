@@ -76,7 +76,7 @@ def test_render_in_view_reads_back_the_offset_view(ctx, shaders):
     try:
         own = render_image(ctx, inst.demo, (200, 120), camera=inst.demo.new_camera(), labels=False)
         offset = render_in_view(ctx, inst.demo, (200, 120), (37, 23), camera=inst.demo.new_camera())
-        assert offset.shape == (120, 200, 3) and offset.max() > 0.2
-        assert np.abs(offset * 255 - own).max() <= 1.0, "the offset view holds the picture, top row first"
+        assert offset.shape == (120, 200, 3) and offset.dtype == np.uint8 and offset.max() > 50
+        assert np.abs(offset.astype(int) - own).max() <= 1, "the offset view holds the picture, top row first"
     finally:
         inst.release()

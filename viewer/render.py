@@ -73,16 +73,19 @@ def render_in_view(ctx: moderngl.Context, demo: Demo, size: tuple[int, int], off
     """``demo.render`` exactly as the window calls it: into a ``size`` view at ``offset`` pixels inside a
     larger framebuffer (the window's view never sits at the origin, so a shader that mishandles
     ``gl_FragCoord`` against its view's origin shows here and not in a frame at (0, 0)); returns
-    the view, ``(h, w, 3)`` float in [0, 1], top row first. An odd offset also moves the 2×2 quads
-    that ``dFdx``/``dFdy`` pair pixels into."""
+    the view, ``(h, w, 3)`` uint8, top row first. ``camera`` defaults to the demo's own. An odd
+    offset also moves the 2×2 quads that ``dFdx``/``dFdy`` pair pixels into. The checks of the
+    displayed path (issue 11) all draw through here."""
     (ox, oy), (w, h) = offset, size
     target = Target(ctx, (w + 2 * ox, h + 2 * oy))
     try:
-        kw = {} if camera is None else {"camera": camera}
-        frame = Frame(ctx=ctx, target=target.fbo, size=target.size, labels=labels, viewport=(ox, oy, w, h), **kw)
-        target.use().clear()
+        frame = Frame(ctx=ctx, target=target.fbo, size=target.size, labels=labels, viewport=(ox, oy, w, h),
+                      camera=camera if camera is not None else demo.new_camera())
+        target.fbo.use()
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        frame.use()
         reset_state(ctx)
         demo.render(frame)
-        return read_framebuffer(target.fbo, (ox, oy, w, h)).astype(np.float64) / 255.0
+        return read_framebuffer(target.fbo, (ox, oy, w, h))
     finally:
         target.release()

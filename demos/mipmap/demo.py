@@ -326,7 +326,7 @@ class MipmapDemo(Demo):
     def gpu_frame(self, run: CheckRun) -> np.ndarray:
         """The frame exactly as the window draws it (``render``, labels off) into a view at
         ``VIEW_OFFSET`` of a larger framebuffer; ``(h, w, 3)`` float in [0, 1], top row first."""
-        return render_in_view(self.ctx, self, run.size, VIEW_OFFSET)
+        return render_in_view(self.ctx, self, run.size, VIEW_OFFSET).astype(np.float64) / 255.0
 
     def gpu_d(self, run: CheckRun) -> np.ndarray:
         """D from dFdx/dFdy in the fragment shader (float32 target), on the CPU's region."""

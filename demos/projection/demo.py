@@ -27,9 +27,10 @@ from demos.projection.world import CAMERA_DEFAULTS, FRUSTUM_EDGES, NDC_CORNERS
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Step, Story
 from viewer.draw import Dots, Lines, grid_lines, ortho_2d
-from viewer.gl import capture, reset_state
+from viewer.gl import capture
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, ParamError, Schema, Values, Vec
+from viewer.render import render_in_view
 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
 OFFSET = (37, 23)  # px: where the checks put the demo's view inside a larger framebuffer, as the window does
@@ -309,19 +310,11 @@ step.
         labels. Returns the inset and the depth plot's rectangle, top row first, RGB uint8."""
         w, h = run.size
         ox, oy = OFFSET
-        size = (w + 2 * ox, h + 2 * oy)
-        with self.gl.offscreen(size) as target:
-            target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-            frame = Frame(ctx=self.ctx, target=target.fbo, size=size, camera=self.new_camera(), labels=False,
-                          viewport=(ox, oy, w, h))
-            frame.use()
-            reset_state(self.ctx)
-            self.render(frame)
-            img = target.read(components=3)  # top row first
+        img = render_in_view(self.ctx, self, run.size, OFFSET)  # top row first
 
         def crop(rect: Rect) -> np.ndarray:
             x, y, rw, rh = rect
-            return img[size[1] - y - rh:size[1] - y, x:x + rw]
+            return img[h - (y - oy) - rh:h - (y - oy), x - ox:x - ox + rw]
 
         world, _side, inset_area, plot_area = view_layout((ox, oy, w, h), self.values.show_depth_plot)
         return {"world": crop(world), "inset": crop(inset_rect(self.values, inset_area)),

@@ -26,28 +26,15 @@ from demos.rasterization.scene import colors, depths, grid_size, sampling, star_
 from demos.rasterization.story import SQUARE, TIE
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, ImageClose
-from viewer.demo import Frame
-from viewer.gl import Target, read_framebuffer, reset_state
+from viewer.render import render_in_view
 
 VIEW_OFFSET = (37, 11)  # where the view sits in the larger target (x, y, GL's bottom-left): x != y
 
 
 def gpu_displayed(run: CheckRun) -> np.ndarray:
-    """The demo's frame as the window draws it: ``render`` into the sub-view ``VIEW_OFFSET`` of a
-    larger target; that sub-view read back, ``(h, w, 3)`` uint8, top row first."""
-    w, h = run.size
-    ox, oy = VIEW_OFFSET
-    target = Target(run.ctx, (w + ox + 9, h + oy + 5))
-    try:
-        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=run.demo.new_camera(),
-                      labels=False, viewport=(ox, oy, w, h))
-        frame.use()
-        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        reset_state(run.ctx)
-        run.demo.render(frame)
-        return read_framebuffer(target.fbo, (ox, oy, w, h))
-    finally:
-        target.release()
+    """The demo's frame as the window draws it (:func:`viewer.render.render_in_view` at ``VIEW_OFFSET``),
+    ``(h, w, 3)`` uint8, top row first."""
+    return render_in_view(run.ctx, run.demo, run.size, VIEW_OFFSET)
 
 
 def expected_displayed(run: CheckRun) -> dict[str, np.ndarray]:

@@ -21,9 +21,9 @@ from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Step, Story
 from viewer.draw import Lines
-from viewer.gl import reset_state
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Color, File, Float, Int, ParamError, Schema, Values, Vec
+from viewer.render import render_in_view
 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
 DIVIDER = (0.28, 0.3, 0.36)
@@ -346,17 +346,10 @@ side in a wide window, one above the other in a tall one).
         the views' surface rectangles side by side (top row first), ``(h, w, 3)`` uint8."""
         w, h = run.size
         ox, oy = OFFSET
-        size = (w + 2 * ox, h + 2 * oy)
-        with self.gl.offscreen(size) as target:
-            target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-            frame = Frame(ctx=self.ctx, target=target.fbo, size=size, camera=check_camera(), labels=False,
-                          viewport=(ox, oy, w, h))
-            frame.use()
-            reset_state(self.ctx)
-            self.render(frame)
-            img = target.read(components=3)
+        img = render_in_view(self.ctx, self, run.size, OFFSET, check_camera())
         n = 2 if run.values.side_by_side else 1
-        crops = [img[size[1] - y - vh:size[1] - y, x:x + vw] for _, (x, y, vw, vh) in view_rects((ox, oy, w, h), n)[1]]
+        crops = [img[h - (y - oy) - vh:h - (y - oy), x - ox:x - ox + vw]
+                 for _, (x, y, vw, vh) in view_rects((ox, oy, w, h), n)[1]]
         return np.hstack(crops) if n == 2 and crops[0].shape[0] == crops[1].shape[0] else np.vstack(crops)
 
     def check_view(self, run: CheckRun) -> np.ndarray:

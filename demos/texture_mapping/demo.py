@@ -317,7 +317,7 @@ class TextureMappingDemo(Demo):
     def gpu_frame(self, run: CheckRun) -> np.ndarray:
         """The frame as the window draws it (``render``, labels off) into a view at ``VIEW_OFFSET`` of a
         larger framebuffer: ``(h, w, 3)`` float in [0, 1], top row first."""
-        return render_in_view(self.ctx, self, run.size, VIEW_OFFSET)
+        return render_in_view(self.ctx, self, run.size, VIEW_OFFSET).astype(np.float64) / 255.0
 
     def textured_image(self, run: CheckRun) -> np.ndarray:
         """The textured surface alone (no overlays): ``(h, w, 3)`` uint8, top row first."""

@@ -28,9 +28,10 @@ from demos.transforms.text import NOTES, STORIES
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame
-from viewer.gl import capture, reset_state
+from viewer.gl import capture
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, ParamError, Schema, Values, Vec
+from viewer.render import render_in_view
 
 OFFSET = (29, 17)  # px: where the displayed-frame check puts the view inside a larger framebuffer
 _ANGLES = {"mode": ("order", "euler", "normals")}
@@ -262,16 +263,8 @@ class TransformsDemo(Demo):
         by side (or stacked), top row first, ``(h, w, 3)`` uint8."""
         w, h = run.size
         ox, oy = OFFSET
-        size = (w + 2 * ox, h + 2 * oy)
-        with self.gl.offscreen(size) as target:
-            target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-            frame = Frame(ctx=self.ctx, target=target.fbo, size=size, camera=scene.check_camera(), labels=False,
-                          viewport=(ox, oy, w, h))
-            frame.use()
-            reset_state(self.ctx)
-            self.render(frame)
-            img = target.read(components=3)
-        crops = [img[size[1] - y - vh:size[1] - y, x:x + vw]
+        img = render_in_view(self.ctx, self, run.size, OFFSET, scene.check_camera())
+        crops = [img[h - (y - oy) - vh:h - (y - oy), x - ox:x - ox + vw]
                  for x, y, vw, vh in scene.split((ox, oy, w, h), scene.view_count(run.values.mode))]
         return np.hstack(crops) if len(crops) == 1 or crops[0].shape[0] == crops[1].shape[0] else np.vstack(crops)
 
