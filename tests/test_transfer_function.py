@@ -434,14 +434,14 @@ _CHECKS = {c.name: c for c in DEMO.checks}
 
 
 @pytest.mark.parametrize(("name", "old", "new", "failing"), [
-    ("raycast.frag", "            A += weight;", "            A += s.a;",
+    ("raycast.frag", "    A += weight;", "    A += s.a;",
      ["gpu_post_front_to_back", "gpu_pre_front_to_back"]),
     ("raycast.frag", "        s.a = opacity_correction(s.a);", "", ["gpu_post_back_to_front", "gpu_pre_front_to_back"]),
     ("volume.glsl", "vec4 classify_sample(vec3 tc) {", "vec4 classify_sample(vec3 tc) {\n    tc -= 0.5 * u_voxel_tex;",
      ["gpu_post_front_to_back", "gpu_pre_back_to_front"]),
     ("volume.glsl", "    if (u_classification == 1) {", "    if (u_classification == 99) {",
      ["frog_pre_differs_from_post", "gpu_pre_front_to_back"]),
-    ("raycast.frag", "            if (A >= u_termination) break;", "", ["gpu_early_termination"]),
+    ("raycast.frag", "if (A >= u_termination) break;  // early ray termination", "", ["gpu_early_termination"]),
     ("raycast.frag", "ray_sample(dir, t.x, n - 1 - i);", "ray_sample(dir, t.x, i);",
      ["gpu_post_back_to_front", "gpu_pre_back_to_front"]),
 ], ids=["f2b_opacity_without_1_minus_A", "no_opacity_correction", "voxel_corners", "always_post",
@@ -487,4 +487,143 @@ def test_render_inside_a_viewport_matches_a_full_frame(ctx, shaders):
         np.testing.assert_array_equal(full[80 - 6 - 48:80 - 6, 10:74], alone)
     finally:
         target.release()
+        inst.release()
+
+
+# --- empty-space skipping --------------------------------------------------------------------------
+
+import itertools  # noqa: E402
+
+from demos.transfer_function.checks import FROG_CHECK, SKIP_CASES  # noqa: E402
+from demos.transfer_function.raycast import skip_counts  # noqa: E402
+from demos.transfer_function.scene import cast_settings, check_camera, volume_of  # noqa: E402
+from demos.transfer_function.skipping import (  # noqa: E402
+    empty_cells,
+    macro_walk,
+    max_opacity,
+    minmax_grid,
+)
+
+
+def test_minmax_grid_covers_each_cell_padded_by_one_voxel():
+    vol = RNG.random((11, 9, 14)).astype(np.float32)
+    g = minmax_grid(vol, 4)
+    assert g.res.tolist() == [4, 3, 3] and g.vmin.shape == (3, 3, 4)
+    for k, j, i in np.ndindex(*g.vmin.shape):
+        block = vol[max(4 * k - 1, 0):4 * k + 5, max(4 * j - 1, 0):4 * j + 5, max(4 * i - 1, 0):4 * i + 5]
+        assert g.vmin[k, j, i] == block.min() and g.vmax[k, j, i] == block.max(), (k, j, i)
+
+
+def test_max_opacity_is_the_tables_maximum_over_the_interval():
+    nodes = np.array([[0.0, 0.0], [0.3, 0.0], [0.35, 0.8], [0.4, 0.0], [0.7, 0.0], [1.0, 0.4]])
+    lo = RNG.random(200)
+    hi = np.minimum(lo + RNG.random(200) * 0.3, 1.0)
+    got = max_opacity(lo, hi, nodes, 4096)
+    table = transfer_function(np.linspace(0, 1, 4096), nodes, np.array([[0.0, 1.0, 1.0, 1.0]]))[:, 3]
+    for a, b, m in zip(lo, hi, got, strict=True):
+        i0, i1 = int(np.floor(a * 4095)), int(np.ceil(b * 4095))
+        assert m >= table[i0:i1 + 1].max() - 1e-12  # never below what the GPU's table can return there
+        dense = transfer_function(np.linspace(i0 / 4095, i1 / 4095, 20001), nodes, np.array([[0.0, 1, 1, 1]]))
+        assert m == pytest.approx(dense[:, 3].max(), abs=1e-3)  # the exact maximum over the widened interval
+    assert max_opacity(np.array([0.0]), np.array([0.0]), nodes)[0] == 0.0  # air stays empty
+    assert max_opacity(np.array([0.31]), np.array([0.33]), nodes)[0] > 0  # inside a peak, no node inside
+
+
+def test_macro_walk_visits_the_cells_the_ray_crosses_in_order():
+    vol = np.zeros((16, 16, 16), np.float32)
+    g = minmax_grid(vol, 4)
+    empty = empty_cells(g, np.array([[0.0, 0.0], [1.0, 1.0]]))
+    assert empty.all()
+    bmin, bmax = np.full(3, -0.5), np.full(3, 0.5)
+    size = g.world_size(bmin, bmax, (16, 16, 16))
+    eye = np.array([-0.9, -0.13, 0.21])
+    for _ in range(20):
+        d = RNG.normal(size=3) * [0.3, 1, 1] + [1.0, 0, 0]
+        d /= np.linalg.norm(d)
+        t0, t1 = ray_box(eye, d, bmin, bmax)
+        if t1 <= t0:
+            continue
+        w = macro_walk(g, empty, bmin, size, eye, d[None], np.array([t0]), np.array([1000]), 0.01)
+        walked = [tuple(c) for c in w.cell[0][w.valid[0]]]
+        ts = np.linspace(t0, t1, 20000)[1:-1]
+        dense = np.floor((eye + ts[:, None] * d - bmin) / size).astype(int)
+        seen = [tuple(dense[0])] + [tuple(c) for a, c in itertools.pairwise(dense) if (a != c).any()]
+        assert walked[:len(seen)] == seen and len(walked) <= len(seen) + 1
+
+
+def _case_values(preset: str):
+    v = DEMO.schema.defaults()
+    v.update({"tf_preset": preset, "step": 0.01, **SKIP_CASES[preset]})
+    return v
+
+
+@pytest.mark.parametrize("preset", list(SKIP_CASES))
+def test_cpu_skipping_equals_no_skipping_and_skips(preset):
+    v = _case_values(preset)
+    size = (48, 48)
+    on = cpu_image(v, size, as_float=True, skipping=True)
+    off = cpu_image(v, size, as_float=True, skipping=False)
+    np.testing.assert_array_equal(on, off)
+    view, proj = check_camera(size)
+    assert (skip_counts(volume_of(v).data, view, proj, size, **cast_settings(v)) > 0).mean() > 0.1  # not vacuous
+
+
+def test_cpu_skipping_without_padding_loses_surfaces(monkeypatch):
+    """The plant: min-max over the cell's own voxels only (no one-voxel padding) skips samples whose
+    trilinear blend reaches into the neighbour cell."""
+    import demos.transfer_function.raycast as rc
+
+    v = _case_values("frog_tissues")
+    off = cpu_image(v, (64, 64), as_float=True, skipping=False)
+    monkeypatch.setattr(rc, "minmax_grid", lambda vol, cell: minmax_grid(vol, cell, pad=0))
+    on = cpu_image(v, (64, 64), as_float=True, skipping=True)
+    assert np.abs(on - off).max() > 0.1
+
+
+@pytest.mark.parametrize(("name", "old", "new", "failing"), [
+    ("skip.glsl", "    w.tmax[axis] += w.tdelta[axis];", "    w.tmax[axis] += 0.5 * w.tdelta[axis];",
+     ["skipping_unchanged_frog_skeleton", "gpu_skipped_cells_equal_cpu"]),
+    # a walk that leaves the grid too early only loses speed (the samples after it are all taken): the
+    # skipped-cell count sees it
+    ("skip.glsl", "w.stp[a] = d[a] > 0.0 ? 1 : -1;", "w.stp[a] = 1;", ["gpu_skipped_cells_equal_cpu"]),
+    ("skip.glsl", "texelFetch(u_macro, w.cell, 0)", "texelFetch(u_macro, w.cell.zyx, 0)",
+     ["skipping_unchanged_frog_tissues", "gpu_skipped_cells_equal_cpu"]),
+    ("raycast.frag", "                    k = max(k, k_end);", "                    k = k_end + 1;",
+     ["skipping_unchanged_frog_tissues"]),
+], ids=["dda_half_step", "dda_always_forwards", "cells_read_zyx", "skips_one_too_many"])
+def test_skipping_checks_fail_when_the_walk_is_wrong(ctx, broken_shaders, name, old, new, failing):
+    lib = _break(broken_shaders, name, old, new)
+    for check in failing:
+        r = run_check(ctx, DEMO, _CHECKS[check], lib)
+        assert not r.passed and not r.error, (check, r.value, r.error)
+
+
+def test_skipping_checks_fail_without_padding(ctx, shaders, monkeypatch):
+    import demos.transfer_function.demo as demo_mod
+
+    monkeypatch.setattr(demo_mod, "minmax_grid", lambda vol, cell: minmax_grid(vol, cell, pad=0))
+    for c in ("skipping_unchanged_frog_tissues", "skipping_unchanged_layers"):
+        r = run_check(ctx, DEMO, _CHECKS[c], shaders)
+        assert not r.passed and not r.error, (c, r.value, r.error)
+
+
+def test_explained_skip_counts_equal_the_gpu_view(ctx, shaders):
+    from viewer.explain import pixel_of
+
+    v = DEMO.schema.defaults()
+    v.update(FROG_CHECK | {"resolution": 64, "tf_preset": "frog_skeleton", "show": "skipped_cells"})
+    inst = instantiate(ctx, DEMO, shaders, v)
+    try:
+        cam = DEMO.new_camera()
+        size = (160, 120)
+        img = render_image(ctx, inst.demo, size, camera=cam, labels=False)
+        compared = 0
+        for x, y in [(40, 30), (80, 60), (100, 50), (120, 90), (60, 80), (90, 40)]:
+            e = inst.demo.explain((x, y), size, cam)
+            if e.value is None or e.edge:
+                continue
+            compared += 1
+            assert e.agrees(pixel_of(img, (x, y))), ((x, y), e.value, pixel_of(img, (x, y)))
+        assert compared >= 4
+    finally:
         inst.release()

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from demos.transfer_function.raycast import ray_samples
+from demos.transfer_function.raycast import ray_samples, skip_counts
 from demos.transfer_function.reference import composite_back_to_front, composite_front_to_back, over_background
 from demos.transfer_function.scene import cast_settings, check_camera, cpu_image, volume_of
 from viewer.check_run import CheckRun
-from viewer.checks import Check, Differs, ImageClose, MaxRelativeError
+from viewer.checks import Agreement, Check, Differs, ImageClose, MaxRelativeError, ScalarAtMost
 
 
 def _expected_image(run: CheckRun) -> np.ndarray:
@@ -43,7 +43,29 @@ def _cpu_post(run: CheckRun) -> np.ndarray:
     return cpu_image(run.values, run.size, classification="post")
 
 
+def _cpu_skipped_cells(run: CheckRun) -> np.ndarray:
+    """How many empty macro cells each ray skips, by the numpy 3D-DDA walk (``(h, w)`` int64)."""
+    view, proj = check_camera(run.size)
+    return skip_counts(volume_of(run.values).data, view, proj, run.size, **cast_settings(run.values))
+
+
+def _no_difference(run: CheckRun) -> float:
+    return 0.0
+
+
 _QUIET = {"show_editor": False, "show_box": False, "render_scale": 1.0}
+# every transfer-function preset on a volume it suits, both classifications, with and without shading
+SKIP_CASES = {
+    "frog_tissues": {"volume": "frog", "resolution": 64, "classification": "pre", "shading": True},
+    "frog_skeleton": {"volume": "frog", "resolution": 64, "classification": "post", "shading": False},
+    "frog_organs": {"volume": "frog", "resolution": 64, "classification": "pre", "shading": False,
+                    "termination": 0.5},
+    "ramp": {"volume": "synthetic", "resolution": 48, "classification": "post", "shading": True},
+    "iso_band": {"volume": "marschner_lobb", "resolution": 41, "classification": "post", "shading": False},
+    "bands": {"volume": "marschner_lobb", "resolution": 41, "classification": "pre", "shading": True},
+    "layers": {"volume": "synthetic", "resolution": 48, "classification": "post", "shading": False,
+               "macro_cell": 4},
+}
 ML_CHECK = {"volume": "marschner_lobb", "resolution": 41, "tf_preset": "bands", "step": 0.012,
             "shading": False, **_QUIET}
 FROG_CHECK = {"volume": "frog", "resolution": 40, "tf_preset": "frog_tissues", "step": 0.01, "shading": False,
@@ -79,6 +101,18 @@ CHECKS: tuple[Check, ...] = (
           "default 0.99 a shader that never stops early passes every other check, here it moves 13.6 % "
           "of the pixels (half the frog) past 3/255; measured: every pixel within 1/255 of the reference",
           params=FROG_CHECK | {"classification": "pre", "termination": 0.5}, size=CHECK_SIZE),
+    *(Check(f"skipping_unchanged_{preset}", "gpu_skip_difference", _no_difference, ScalarAtMost(1 / 255),
+            "a skipped cell holds only samples of opacity 0, so skipping changes no pixel: the GPU's frame with "
+            "skipping equals its frame without it (measured: identical, 0/255); 1/255 allows a different "
+            "rounding of the same sum, while a sample skipped wrongly (no one-voxel padding, a wrong DDA "
+            "step) removes a surface",
+            params=_QUIET | {"tf_preset": preset, "step": 0.01, **case}, size=CHECK_SIZE, what="scalar")
+      for preset, case in SKIP_CASES.items()),
+    Check("gpu_skipped_cells_equal_cpu", "gpu_skipped_cells", _cpu_skipped_cells, Agreement(0.99),
+          "the shader's 3D-DDA walks the same macro cells as the float64 walk and skips the same empty ones "
+          "(early termination ending both walks); measured: 1 pixel in 9216 differs by one cell, where the ray "
+          "grazes a cell's edge, so 99 % must agree while a wrong step or exit moves most rays",
+          params=FROG_CHECK | {"resolution": 64, "tf_preset": "frog_skeleton"}, size=CHECK_SIZE, what="labels"),
     Check("frog_pre_differs_from_post", "gpu_image", _cpu_post, Differs(8 / 255, 0.10),
           "teaching point: post-interpolative classification of labels paints false tissues on every "
           "boundary; the GPU's pre-interpolative frog differs from the post-interpolative reference by "

@@ -23,6 +23,7 @@ from demos.transfer_function.editor import (
     hit_color_node,
     hit_opacity_node,
 )
+from demos.transfer_function.gpu_sides import SHOW, SHOW_CODE, GpuSides
 from demos.transfer_function.notes import NOTES, STORIES
 from demos.transfer_function.presets import DEFAULT_COLORS, DEFAULT_OPACITY, PRESET_NAMES
 from demos.transfer_function.reference import (
@@ -35,16 +36,22 @@ from demos.transfer_function.reference import (
     value_histogram,
 )
 from demos.transfer_function.scene import cast_settings, effective_nodes, volume_of
+from demos.transfer_function.skipping import (
+    LUT_SIZE,
+    MACRO_CELL,
+    MacroGrid,
+    empty_cells,
+    heat_colors,
+    heat_max,
+    minmax_grid,
+)
 from demos.transfer_function.volumes import FROG_TISSUES, Volume
 from demos.transfer_function.words import editor_words, volume_title
-from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Lines, ScaledPass, ortho_2d
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Color, File, Float, Int, ParamError, Points, Schema, Values
-from viewer.render import render_image
 
-LUT_SIZE = 4096
 HIST_BINS = 128
 MAX_NODES = 64
 MOUSE_LEFT, MOUSE_RIGHT = 0, 1  # glfw's button numbers
@@ -58,7 +65,7 @@ _BOX_EDGES = [(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7), (0
 
 
 
-class TransferFunctionDemo(Demo):
+class TransferFunctionDemo(GpuSides, Demo):
     id = "transfer_function"
     title = "Volume rendering: ray casting and transfer functions"
     section = "8. Volume rendering"
@@ -69,6 +76,7 @@ class TransferFunctionDemo(Demo):
     camera_defaults = CAMERA
     default_size = (960, 540)
     checks = CHECKS
+    interactive_step = 2.0  # the largest step growth while interacting (1: keep Δs)
     notes = NOTES
 
     schema = Schema((
@@ -101,11 +109,18 @@ class TransferFunctionDemo(Demo):
               "this (1 = never early)", lo=0.05, hi=1.0, step=0.01, group="compositing",
               when={"compositing": "front_to_back"}),
         Bool("shading", True, "Gradient (central differences) shading with a head light", group="compositing"),
+        Bool("skipping", True, "Empty-space skipping: walk the macro cells by 3D-DDA and jump over those where the "
+             "transfer function's opacity is 0 over the cell's [min, max] (front-to-back; same image, fewer "
+             "samples)", group="skipping"),
+        Int("macro_cell", MACRO_CELL, "Voxels per macro-cell side B of the min-max grid", lo=2, hi=32,
+            unit="voxels", group="skipping"),
+        Choice("show", "volume", "volume: the ray-cast picture; skipped_cells: how many empty macro cells each "
+               "ray skipped (heat map)", choices=SHOW, group="skipping"),
         Color("background", (0.09, 0.09, 0.11), "Background behind the volume", group="view"),
         Bool("show_editor", True, "Show the transfer-function editor inset", group="view"),
         Bool("show_box", True, "Outline the volume's box", group="view"),
-        Float("render_scale", 0.5, "Rays per pixel side: cast at this fraction of the view's resolution and "
-              "upscale (llvmpipe needs ~0.6 s for a 1280×720 frog at 1.0; 0.5 is 4× faster)", lo=0.25, hi=1.0,
+        Float("render_scale", 1.0, "Rays per pixel side: cast at this fraction of the view's resolution and "
+              "upscale (the window lowers it by itself while you drag, then refines to 1)", lo=0.25, hi=1.0,
               step=0.05, group="view"),
     ))
 
@@ -134,6 +149,8 @@ class TransferFunctionDemo(Demo):
         self.lut.repeat_x = self.lut.repeat_y = False
         self.volume_tex: moderngl.Texture3D | None = None
         self.classified_tex: moderngl.Texture3D | None = None
+        self.macro_tex: moderngl.Texture3D | None = None  # 1 per empty macro cell
+        self.macro: MacroGrid | None = None
         self.volume: Volume | None = None
         self.histogram = np.zeros(HIST_BINS, dtype=np.int64)
         self._keys: dict[str, Any] = {}
@@ -172,6 +189,15 @@ class TransferFunctionDemo(Demo):
                 self.classified_tex = None
             self.classified_tex = self._texture3d(classify_voxels(self.volume.data, opacity, colors), 4)
             self._keys["classified"] = (vol_key, tf_key)
+        if self._keys.get("macro") != (vol_key, v.macro_cell):  # the min-max grid: when the volume changes
+            self.macro = minmax_grid(self.volume.data, v.macro_cell)
+            self._keys["macro"] = (vol_key, v.macro_cell)
+        if self._keys.get("empty") != (vol_key, v.macro_cell, tf_key):  # which cells are empty: per TF
+            if self.macro_tex is not None:
+                self.gl.release(self.macro_tex)
+            self.macro_tex = self._texture3d(empty_cells(self.macro, opacity).astype(np.float32), 1)
+            self.macro_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._keys["empty"] = (vol_key, v.macro_cell, tf_key)
         filt = moderngl.LINEAR if v.reconstruction == "trilinear" else moderngl.NEAREST
         for tex in (self.volume_tex, self.classified_tex):
             if tex is not None:
@@ -192,42 +218,65 @@ class TransferFunctionDemo(Demo):
                 and np.array_equal(np.asarray(v.opacity_nodes, dtype=np.float64), edit[0])
                 and np.array_equal(np.asarray(v.color_nodes, dtype=np.float64), edit[1]))
 
-    def render(self, frame: Frame) -> None:
-        self._sync()
-        ctx = self.ctx
-        vw, vh = frame.view_size
-        vp = self.scaled.begin(frame, self.values.render_scale)
-        cam = frame.camera
-        view, proj = cam.view(), cam.projection(vw / max(vh, 1))
-        s = cast_settings(self.values)
+    def _cast(self, view: np.ndarray, proj: np.ndarray, vp: tuple[int, int, int, int], show: int,
+              skipping: bool, lod: float = 1.0) -> None:
+        """One pass of the ray caster into the bound target's viewport ``vp`` (step ``lod Δs``)."""
+        ctx, s = self.ctx, cast_settings(self.values)
         ctx.viewport = vp
         ctx.disable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.BLEND)
         self.volume_tex.use(0)
         (self.classified_tex if s["classification"] == "pre" else self.volume_tex).use(1)
         self.lut.use(2)
+        self.macro_tex.use(3)
         nx, ny, nz = self.volume.dims
         voxel_world = (s["box_max"] - s["box_min"]) / np.array([nx, ny, nz], dtype=np.float64)
         self.prog.set(
-            u_volume=0, u_classified=1, u_tf=2,
+            u_volume=0, u_classified=1, u_tf=2, u_macro=3,
             u_inv_view_proj=np.linalg.inv(proj @ view), u_eye=np.linalg.inv(view)[:3, 3],
             u_viewport=np.array(vp, dtype=np.float64), u_box_min=s["box_min"], u_box_max=s["box_max"],
             u_classification=1 if s["classification"] == "pre" else 0,
             u_compositing=0 if s["compositing"] == "front_to_back" else 1,
-            u_step=float(s["step"]), u_ref_step=REFERENCE_STEP, u_opacity_correction=bool(s["opacity_correct"]),
+            u_step=float(s["step"]) * lod, u_ref_step=REFERENCE_STEP, u_opacity_correction=bool(s["opacity_correct"]),
             u_termination=float(s["termination"]), u_shading=bool(s["shading"]),
             u_background=np.asarray(s["background"], dtype=np.float64),
             u_voxel_tex=1.0 / np.array([nx, ny, nz], dtype=np.float64), u_voxel_world=voxel_world,
             u_light=np.asarray(LIGHT, dtype=np.float64), u_gradient_ref=GRADIENT_REF,
+            u_skipping=bool(skipping), u_show=show, u_show_max=heat_max(self.macro.res),
+            u_macro_res=tuple(int(r) for r in self.macro.res),
+            u_macro_size=self.macro.world_size(s["box_min"], s["box_max"], (nx, ny, nz)),
         )
         self.vao.render(moderngl.TRIANGLES)
+
+    def _lod(self, frame: Frame) -> float:
+        """While the window lowers the render scale (the user is interacting) the step grows with the
+        pixels, ``Δs / √scale`` up to ``interactive_step Δs`` (VTK's automatic sample distances);
+        opacity correction keeps the look, and the converged frame (scale 1) uses ``Δs`` itself."""
+        scale = self.scaled.scale
+        if getattr(frame, "budget", 1.0) >= 1.0 or scale >= 1.0:
+            return 1.0
+        return float(min(self.interactive_step, 1.0 / np.sqrt(scale)))
+
+    def render(self, frame: Frame) -> None:
+        self._sync()
+        vw, vh = frame.view_size
+        vp = self.scaled.begin(frame, self.values.render_scale)
+        cam = frame.camera
+        view, proj = cam.view(), cam.projection(vw / max(vh, 1))
+        self._cast(view, proj, vp, SHOW_CODE[self.values.show], self.values.skipping, self._lod(frame))
         self.scaled.end(frame)
+        s = cast_settings(self.values)
         if self.values.show_box:
             self._draw_box(proj @ view, s["box_min"], s["box_max"])
         self.labels.begin(frame)
         self._scale = self.labels.scale
-        volume_title(self.labels, frame.rect, self.values, self.volume)
+        rect = frame.rect
+        if self.values.show == "skipped_cells":  # the bar first: the title keeps clear of it
+            rect = self.labels.colorbar(rect, heat_colors(), 0.0, heat_max(self.macro.res),
+                                        "empty macro cells skipped per ray")
+        volume_title(self.labels, rect, self.values, self.volume)
         if self.values.show_editor:
+            self.ctx.viewport = frame.rect  # the labels leave the viewport on their last rect
             self._draw_editor((vw, vh))
             editor_words(self.labels, frame.rect, editor_layout((vw, vh), self._scale), self.volume)
 
@@ -241,7 +290,11 @@ class TransferFunctionDemo(Demo):
 
     def _draw_editor(self, size: tuple[int, int]) -> None:
         opacity, colors = effective_nodes(self.values)
-        pos, col = editor_geometry(editor_layout(size, self._scale), self.histogram, opacity, colors, self._drag)
+        key = (size, self._scale, opacity.tobytes(), colors.tobytes(), self._drag, self._keys.get("volume"))
+        if self._keys.get("editor", (None,))[0] != key:  # the same editor as last frame: its triangles too
+            lay = editor_layout(size, self._scale)
+            self._keys["editor"] = (key, editor_geometry(lay, self.histogram, opacity, colors, self._drag))
+        pos, col = self._keys["editor"][1]
         self.ctx.enable(moderngl.BLEND)
         self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self.lines.draw(ortho_2d(0.0, size[0], size[1], 0.0), pos, col, mode=moderngl.TRIANGLES)
@@ -313,15 +366,17 @@ class TransferFunctionDemo(Demo):
         out = {"volume": vol.name, "voxels (nx, ny, nz)": vol.dims, "value range": vol.value_range,
                "box": (bmin.tolist(), bmax.tolist()), "max samples per ray": int(np.ceil(diag / self.values.step)),
                "dragging": self._drag}
+        if self.macro is not None and self.macro_tex is not None:
+            out["macro cells (x, y, z)"] = tuple(int(r) for r in self.macro.res)
         if self.values.volume == "frog":
             out["tissues (label: name)"] = FROG_TISSUES
         return out
 
-    # --- checks: GPU side --------------------------------------------------------------------------
-    def gpu_image(self, run: CheckRun) -> np.ndarray:
-        """The ray-cast frame at the check's size, ``(h, w, 3)`` uint8: the window's own render path,
-        with labels off (the title's words are no part of the ray caster's picture)."""
-        return render_image(run.ctx, self, run.size, labels=False)
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The samples along the pixel's ray: values, classification, compositing, the skipped cells."""
+        from demos.transfer_function.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera, self._scale)
 
 
 DEMO = TransferFunctionDemo

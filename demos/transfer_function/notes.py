@@ -45,6 +45,22 @@ and then classifies it; *pre* classifies every voxel and interpolates the optica
 frog's **labels** the difference is the lesson: interpolating label 10 (liver) against 0
 (air) passes through labels 1–9, so *post* paints false tissues on every boundary.
 Nearest reconstruction makes both the same.
+
+**Empty-space skipping** (Krüger–Westermann; `skipping`): most of a ray crosses air. The volume is
+cut into macro cells of $B^3$ voxels (`macro_cell`); each stores the least and largest value its
+samples can reconstruct — trilinear interpolation at texel coordinate $x$ reads voxels
+$\lfloor x - \tfrac12 \rfloor$ and $\lfloor x - \tfrac12 \rfloor + 1$, so the cell's voxels are
+**padded by one** on every side. A cell is empty when the transfer function is transparent over
+its whole range, $\max_{v \in [\min, \max]} \alpha(v) = 0$ (a piecewise-linear $\alpha$ peaks at
+an end or a node), rebuilt whenever the transfer function changes. The ray walks the cells in
+order by **3D-DDA — the uniform grid of `ray_tracing`, reused**: start in the cell of
+$o + t_{entry}\,\vec d$, $\text{step}_a = \operatorname{sign}(d_a)$, $t_{max,a}$ where the ray
+crosses the cell's next face, $\Delta t_a = s_a / |d_a|$; leave at
+$t_{out} = \min_a t_{max,a}$, step to the neighbour across that face and
+$t_{max,a} \mathrel{+}= \Delta t_a$. In an empty cell the samples with $t_k < t_{out}$, i.e.
+$k < \lceil (t_{out} - t_{entry})/\Delta s - \tfrac12 \rceil$, are skipped; elsewhere they are
+taken as before — so the picture is the same, only cheaper, and early ray termination still ends
+the walk. `show = skipped_cells` colours each pixel by the empty cells its ray skipped.
 """
 
 # each step is self-contained (defaults + its own parameters), so any step can be shown alone
@@ -67,6 +83,10 @@ STORIES = {
              "and rays are cheaper).", {"termination": 0.3}),
         Step("A transfer function isolating one tissue: only the skeleton (label 13) is opaque.",
              {"tf_preset": "frog_skeleton"}),
+        Step("Empty-space skipping: the heat map counts the empty macro cells (8³ voxels, min-max grid) each "
+             "ray jumped over by 3D-DDA — the air around the frog costs one texture fetch per cell, not one "
+             "sample per Δs; the picture with skipping is the one without.",
+             {"tf_preset": "frog_skeleton", "show": "skipped_cells"}),
     )),
     "reconstruction": Story("Reconstruction on the Marschner-Lobb signal", (
         Step("The Marschner-Lobb test signal at 41³ with a band at 0.5: ripples near the Nyquist limit, "

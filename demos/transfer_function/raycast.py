@@ -27,11 +27,21 @@ from demos.transfer_function.reference import (
     transfer_function,
     under_back_to_front,
 )
+from demos.transfer_function.skipping import (
+    MACRO_CELL,
+    MacroGrid,
+    MacroWalk,
+    cells_skipped,
+    empty_cells,
+    macro_walk,
+    minmax_grid,
+    skipped_samples,
+)
 from viewer.rays import generate_rays  # the lecture's primary rays, shared with ray_tracing
 
 __all__ = [
     "generate_rays", "gradient", "ray_box", "ray_cast", "ray_samples", "sample", "sample_count",
-    "sample_nearest", "sample_trilinear", "shade",
+    "sample_nearest", "sample_trilinear", "shade", "skip_counts",
 ]
 
 
@@ -68,15 +78,17 @@ def sample_trilinear(volume: np.ndarray, points: np.ndarray) -> np.ndarray:
     fx, fy, fz = frac
     if vol.ndim == 4:
         fx, fy, fz = fx[..., None], fy[..., None], fz[..., None]
-    v = vol.astype(np.float64, copy=False) if vol.dtype != np.float64 else vol
+
+    def v(z: np.ndarray, y: np.ndarray, x: np.ndarray) -> np.ndarray:  # the corners only, in float64
+        return vol[z, y, x].astype(np.float64)
 
     def lerp(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
         return a * (1.0 - t) + b * t
 
-    c00 = lerp(v[z0, y0, x0], v[z0, y0, x1], fx)
-    c10 = lerp(v[z0, y1, x0], v[z0, y1, x1], fx)
-    c01 = lerp(v[z1, y0, x0], v[z1, y0, x1], fx)
-    c11 = lerp(v[z1, y1, x0], v[z1, y1, x1], fx)
+    c00 = lerp(v(z0, y0, x0), v(z0, y0, x1), fx)
+    c10 = lerp(v(z0, y1, x0), v(z0, y1, x1), fx)
+    c01 = lerp(v(z1, y0, x0), v(z1, y0, x1), fx)
+    c11 = lerp(v(z1, y1, x0), v(z1, y1, x1), fx)
     return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz)
 
 
@@ -169,14 +181,16 @@ def sample_count(t_entry: np.ndarray, t_exit: np.ndarray, step: float) -> np.nda
 
 # --- the ray caster --------------------------------------------------------------------------------
 
-class _Caster:
+class Caster:
     """Rays of one image and the classified sample ``k`` of any subset of them (shared by
     :func:`ray_cast` and :func:`ray_samples`)."""
 
     def __init__(self, volume: np.ndarray, view: np.ndarray, projection: np.ndarray, size: tuple[int, int],
                  box_min: Sequence[float], box_max: Sequence[float], step: float, opacity_nodes: np.ndarray,
                  color_nodes: np.ndarray, classification: str, reconstruction: str, opacity_correct: bool,
-                 reference_step: float, shading: bool, classified: np.ndarray | None) -> None:
+                 reference_step: float, shading: bool, classified: np.ndarray | None,
+                 skipping: bool = False, macro_cell: int = MACRO_CELL,
+                 rays: tuple[np.ndarray, np.ndarray] | None = None) -> None:
         if step <= 0:
             raise ValueError(f"step must be positive, got {step}")
         if classification not in ("post", "pre"):
@@ -184,7 +198,7 @@ class _Caster:
         self.vol = np.asarray(volume)
         self.bmin = np.asarray(box_min, dtype=np.float64)
         self.bmax = np.asarray(box_max, dtype=np.float64)
-        self.eye, dirs = generate_rays(view, projection, size)
+        self.eye, dirs = generate_rays(view, projection, size) if rays is None else rays  # or given rays
         dirs = dirs.reshape(-1, 3)
         t0, t1 = ray_box(self.eye, dirs, self.bmin, self.bmax)
         n = sample_count(t0, t1, step)
@@ -200,6 +214,36 @@ class _Caster:
         self.classified = classified
         nz, ny, nx = self.vol.shape
         self.voxel_world = (self.bmax - self.bmin) / np.array([nx, ny, nz], dtype=np.float64)
+        self.walk: MacroWalk | None = None  # empty-space skipping: the macro cells each ray walks
+        self.skip = np.zeros((len(self.n), 0), bool)
+        self.grid: MacroGrid | None = None
+        if skipping:
+            self.grid = grid = minmax_grid(self.vol, macro_cell)
+            self.walk = macro_walk(grid, empty_cells(grid, opacity_nodes), self.bmin,
+                                   grid.world_size(self.bmin, self.bmax, (nx, ny, nz)), self.eye, self.d,
+                                   self.t0, self.n, step)
+            self.skip = skipped_samples(self.walk, int(self.n.max()) if len(self.n) else 0)
+
+    def front_to_back(self, termination: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Front-to-back compositing of every ray with early ray termination, skipping the samples of
+        empty macro cells when the walk is on: colour ``(m, 3)``, opacity ``(m,)`` and the index of
+        each ray's last sample taken ``(m,)`` (-1: none)."""
+        n = self.n
+        acc_c, acc_a = np.zeros((len(n), 3)), np.zeros(len(n))
+        last = np.full(len(n), -1, np.int64)
+        for k in range(int(n.max()) if len(n) else 0):
+            live = (k < n) & (acc_a < termination)  # early ray termination
+            if self.skip.shape[1]:
+                live &= ~self.skip[:, k]  # empty-space skipping
+            rays = np.nonzero(live)[0]
+            if len(rays) == 0:
+                if not np.any((k < n) & (acc_a < termination)):
+                    break
+                continue
+            c, a = self.sample(k, rays)
+            acc_c[rays], acc_a[rays] = over_front_to_back(acc_c[rays], acc_a[rays], c, a)
+            last[rays] = k
+        return acc_c, acc_a, last
 
     def sample(self, k: int, rays: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Colour ``(m, 3)`` and opacity ``(m,)`` of sample ``k`` (``t_k = t_entry + (k + ½) Δs``) of ``rays``."""
@@ -229,7 +273,7 @@ def ray_cast(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, size:
              reconstruction: str = "trilinear", opacity_correct: bool = True,
              reference_step: float = REFERENCE_STEP, termination: float = 1.0, shading: bool = False,
              background: Sequence[float] = (0.0, 0.0, 0.0), classified: np.ndarray | None = None,
-             as_float: bool = False) -> np.ndarray:
+             skipping: bool = False, macro_cell: int = MACRO_CELL, as_float: bool = False) -> np.ndarray:
     """Direct volume rendering by ray casting: the discrete ray integral per pixel.
 
     The lecture's ray integral ``I(D) = I_0 T(s_0, D) + ∫ q(s) T(s, D) ds`` split into steps of
@@ -245,7 +289,9 @@ def ray_cast(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, size:
     4. optional :func:`opacity_correction` for ``Δs ≠ Δs0`` and gradient :func:`shade`;
     5. :func:`over_front_to_back` sample by sample from the eye (stopping once the opacity
        reaches ``termination``) or :func:`under_back_to_front` from the back; finally over the
-       background: ``C + (1 - A) bg``.
+       background: ``C + (1 - A) bg``. With ``skipping`` (front-to-back only) the samples in empty
+       macro cells of ``macro_cell³`` voxels are skipped (:mod:`~demos.transfer_function.skipping`):
+       the same image, fewer samples.
 
     ``volume`` ``(nz, ny, nx)`` scalars in ``[0, 1]``; ``view``, ``projection`` ``(4, 4)``;
     ``size`` ``(w, h)``. Returns ``(h, w, 3)`` uint8 (rounded like an 8-bit framebuffer), or
@@ -253,19 +299,15 @@ def ray_cast(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, size:
     """
     if compositing not in ("front_to_back", "back_to_front"):
         raise ValueError(f"compositing must be 'front_to_back' or 'back_to_front', got {compositing!r}")
-    rc = _Caster(volume, view, projection, size, box_min, box_max, step, opacity_nodes, color_nodes,
-                 classification, reconstruction, opacity_correct, reference_step, shading, classified)
+    rc = Caster(volume, view, projection, size, box_min, box_max, step, opacity_nodes, color_nodes,
+                classification, reconstruction, opacity_correct, reference_step, shading, classified,
+                skipping and compositing == "front_to_back", macro_cell)
     n = rc.n
     acc_c = np.zeros((len(n), 3))
     acc_a = np.zeros(len(n))
     n_max = int(n.max()) if len(n) else 0
     if compositing == "front_to_back":
-        for k in range(n_max):
-            rays = np.nonzero((k < n) & (acc_a < termination))[0]  # early ray termination
-            if len(rays) == 0:
-                break
-            c, a = rc.sample(k, rays)
-            acc_c[rays], acc_a[rays] = over_front_to_back(acc_c[rays], acc_a[rays], c, a)
+        acc_c, acc_a, _ = rc.front_to_back(termination)
     else:
         for k in range(n_max - 1, -1, -1):
             rays = np.nonzero(k < n)[0]
@@ -284,8 +326,8 @@ def ray_samples(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, si
     :func:`composite_back_to_front`: colours ``(h w, n_max, 3)``, opacities ``(h w, n_max)``
     (0 past a ray's last sample and for rays that miss the box), ordered from the eye, and the
     pixel indices ``(m,)`` of the rays that hit. Same rays and samples as :func:`ray_cast`."""
-    rc = _Caster(volume, view, projection, size, box_min, box_max, step, opacity_nodes, color_nodes,
-                 classification, reconstruction, opacity_correct, reference_step, shading, classified)
+    rc = Caster(volume, view, projection, size, box_min, box_max, step, opacity_nodes, color_nodes,
+                classification, reconstruction, opacity_correct, reference_step, shading, classified)
     n_max = int(rc.n.max()) if len(rc.n) else 0
     colors = np.zeros((rc.n_pixels, n_max, 3))
     alphas = np.zeros((rc.n_pixels, n_max))
@@ -297,7 +339,24 @@ def ray_samples(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, si
     return colors, alphas, rc.hit
 
 
-def _over_background(rc: _Caster, acc_c: np.ndarray, acc_a: np.ndarray, background: Sequence[float],
+def skip_counts(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, size: tuple[int, int], *,
+                box_min: Sequence[float], box_max: Sequence[float], step: float, opacity_nodes: np.ndarray,
+                color_nodes: np.ndarray, classification: str = "post", reconstruction: str = "trilinear",
+                opacity_correct: bool = True, reference_step: float = REFERENCE_STEP, termination: float = 1.0,
+                shading: bool = False, classified: np.ndarray | None = None, macro_cell: int = MACRO_CELL,
+                **_: object) -> np.ndarray:
+    """How many empty macro cells each pixel's ray skips (front-to-back, early termination as set),
+    ``(h, w)`` int64 (0 where the ray misses the box): what ``show = skipped_cells`` draws."""
+    rc = Caster(volume, view, projection, size, box_min, box_max, step, opacity_nodes, color_nodes,
+                classification, reconstruction, opacity_correct, reference_step, shading, classified,
+                True, macro_cell)
+    _, acc_a, last = rc.front_to_back(termination)
+    out = np.zeros(rc.n_pixels, np.int64)
+    out[rc.hit] = cells_skipped(rc.walk, rc.n, last, acc_a >= termination)
+    return out.reshape(size[1], size[0])
+
+
+def _over_background(rc: Caster, acc_c: np.ndarray, acc_a: np.ndarray, background: Sequence[float],
                      size: tuple[int, int], as_float: bool) -> np.ndarray:
     w, h = size
     bg = np.asarray(background, dtype=np.float64)

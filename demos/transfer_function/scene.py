@@ -40,7 +40,7 @@ def cast_settings(values: Values) -> dict[str, Any]:
         "color_nodes": colors, "classification": values.classification, "compositing": values.compositing,
         "reconstruction": values.reconstruction, "opacity_correct": values.opacity_correction,
         "reference_step": REFERENCE_STEP, "termination": values.termination, "shading": values.shading,
-        "background": values.background,
+        "background": values.background, "skipping": values.skipping, "macro_cell": values.macro_cell,
     }
 
 

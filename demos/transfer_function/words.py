@@ -29,6 +29,8 @@ def volume_title(labels: Labels, rect: tuple[int, int, int, int], values: Any, v
              f"Δs = {values.step:g}", f"opacity correction {'on' if values.opacity_correction else 'off'}"]
     if values.compositing == "front_to_back":
         parts.append(f"early termination at α ≥ {values.termination:g}")
+        if values.skipping or values.show == "skipped_cells":
+            parts.append(f"skipping {values.macro_cell}³")
     band = min(rect[3], max(int(rect[2] * 0.5625), 1))  # a tall, narrow view keeps a thumbnail's text
     labels.title((rect[0], rect[1] + rect[3] - band, rect[2], band),
                  f"ray casting: {COMPOSITING[values.compositing]}, {CLASSIFICATION[values.classification]}",
