@@ -77,6 +77,27 @@ def expected_integrals(run: CheckRun) -> np.ndarray:
     return np.stack([ref.blackbody_xyz(v.temperature, v.cmf), ref.custom_xyz(v.custom, v.cmf)])
 
 
+def displayed_frame(run: CheckRun) -> np.ndarray:
+    """The demo's whole frame as the window draws it (labels off), ``(h, w, 3)`` in [0, 1]."""
+    return run.render().astype(np.float64) / 255.0
+
+
+def expected_frame(run: CheckRun) -> dict[str, Any]:
+    """The CPU's diagram fill and HDR panel where the window draws them (:mod:`demos.color.frame`)."""
+    from demos.color.frame import frame_reference
+
+    return frame_reference(run.values, run.size)
+
+
+def custom_integral(run: CheckRun) -> np.ndarray:
+    """XYZ of the user spectrum alone, integrated in GLSL: ``(3,)``."""
+    return run.demo._integrate(run.values, np.array([[1.0, 0.0]]))[0]
+
+
+def expected_custom(run: CheckRun) -> np.ndarray:
+    return ref.custom_xyz(run.values.custom, run.values.cmf)
+
+
 #: wavelengths of the spectral-locus check: every half nm, so the GLSL's interpolation between the
 #: 1 nm samples is checked as well as the samples themselves
 LOCUS_CHECK_NM = np.arange(360.0, 830.01, 0.5)
@@ -132,6 +153,15 @@ WHY_LOCUS = ("(x, y, Y) of monochromatic light every 0.5 nm from 360 to 830 nm i
              "samples (1.3e-2), read 1 nm off (2.5e-2), the 1931 row for the 1964 observer (0.15), the fit in "
              "place of a table (0.73) and a fit lobe weight off by 0.4 % (9.5e-4)")
 
+WHY_FRAME = ("the whole frame as the window draws it: the fill and the HDR panel in their offset sub-views "
+             "(the plots sit inside the panels' margins, the HDR image at x = 271, y = 34 of 480 × 270, so a "
+             "sign slip in gl_FragCoord − origin moves them and shifts the zebra stripes); measured max 0.500/255 "
+             "(pure rounding) on every compared pixel; the locus boundary (±1 px) is the edge mask and the lines "
+             "and dots drawn over the fill are ignored")
+WHY_ENDS = ("a spectrum only at the two ends of the integration range (360–361 and 829–830 nm): XYZ is the "
+            "end samples' trapezoid weight 1/2 times the CMFs there, so a weight of 1 doubles it; float32 "
+            "against float64 measured < 1e-6 relative")
+
 CHECKS: tuple[Check, ...] = tuple(
     [Check(f"diagram_{name}", "diagram_fill", expected_diagram, ImageClose(tol=1.0 / 255, max_fraction=0.0),
            WHY_DIAGRAM, params=p, size=(192, 208)) for name, p in DIAGRAM_CASES.items()]
@@ -145,6 +175,14 @@ CHECKS: tuple[Check, ...] = tuple(
              params=p, size=ref.HDR_SIZE) for name, p in HDR_CASES.items()]
     + [Check(f"spectrum_{name}", "integrate_spectra", expected_integrals, MaxRelativeError(1e-4), WHY_SPECTRUM,
              params=p, what="buffer") for name, p in SPECTRUM_CASES.items()]
+    + [Check("frame_default", displayed_frame, expected_frame, ImageClose(tol=1.0 / 255, max_fraction=0.0),
+             WHY_FRAME, size=(480, 270)),
+       Check("frame_fixed_Y_zebra", displayed_frame, expected_frame, ImageClose(tol=1.0 / 255, max_fraction=0.0),
+             WHY_FRAME + "; fixed Y marked out of gamut, clamp at +2 EV with the zebra stripes",
+             params={"fill": "fixed Y", "mark_out_of_gamut": True, "show_clipping": True, "ev": 2.0,
+                     "tonemap": "clamp", "compare_fit": True}, size=(480, 270)),
+       Check("spectrum_ends", custom_integral, expected_custom, MaxRelativeError(1e-4), WHY_ENDS,
+             params={"custom": ((360.0, 1.0), (361.0, 0.0), (829.0, 0.0), (830.0, 1.0))}, what="buffer")]
     + [Check(f"locus_{name}", "spectral_locus", expected_locus, MaxRelativeError(1e-5, scale=1.0), WHY_LOCUS,
              params=p, what="buffer") for name, p in LOCUS_CASES.items()]
 )

@@ -171,6 +171,7 @@ class ColorDemo(Demo):
         v = self.values
         self.annotate.labels.begin(frame)
         self._scale = self.annotate.labels.scale = text_scale((w, h), frame.scale)
+        self._frame_scale = frame.scale
         L = layout((w, h), self._scale)
         frame.clear(frame.rect, BG)
         for r in (L.diagram, L.spectra, L.hdr):
@@ -195,6 +196,12 @@ class ColorDemo(Demo):
             ctx.scissor = None
             ctx.disable(moderngl.BLEND)
             ctx.viewport = frame.rect
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """xy → XYZ → sRGB of the diagram's pixel, or exposure and tone curve of the HDR panel's."""
+        from demos.color.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, getattr(self, "_frame_scale", 1.0))
 
     def _comparing(self, v: Values) -> bool:
         return bool(v.compare_fit) and v.cmf in ("cie1931", "wyman2013")

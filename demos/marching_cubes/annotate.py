@@ -21,6 +21,26 @@ OUTSIDE = (0.92, 0.92, 0.95)
 CROSSING = (1.0, 0.9, 0.2)
 SLICE = (0.3, 0.9, 1.0)
 PLOT_RANGE = (-1.04, 1.04)  # the slice plot spans x, y in this range
+BG = (0.08, 0.09, 0.12)
+PANEL_BG = (0.11, 0.12, 0.16)
+EXACT_RES = 200  # the "exact" analytic contour: marching squares at 200² cells (≤ 0.01 off)
+# 16 dim case colours for the cells (0 and 15, no crossing, stay dark)
+CASE_COLORS = np.array([[0.12, 0.13, 0.17]] + [
+    [0.20 + 0.18 * ((c * 5) % 3), 0.18 + 0.12 * ((c * 7) % 4), 0.22 + 0.11 * ((c * 3) % 5)] for c in range(1, 15)
+] + [[0.16, 0.22, 0.38]], dtype=np.float64)
+
+
+def panels(view: str, size: tuple[int, int]) -> list[tuple[str, Rect]]:
+    """The panels of ``view`` in a view of ``size``, as GL rects from its bottom-left: ``split`` puts
+    the slice ("squares") left of the mesh ("cubes") in a wide view and above it in a tall one."""
+    w, h = size
+    if view == "split" and h > w:
+        half = h // 2
+        return [("squares", (0, h - half, w, half)), ("cubes", (0, 0, w, h - half))]
+    if view == "split":
+        half = w // 2
+        return [("squares", (0, 0, half, h)), ("cubes", (half, 0, w - half, h))]
+    return [(view, (0, 0, w, h))]
 
 
 def top_band(rect: Rect) -> Rect:

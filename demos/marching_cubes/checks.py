@@ -16,6 +16,7 @@ from demos.marching_cubes.reference import (
     sample_field,
     sample_slice,
 )
+from demos.marching_cubes.view_checks import VIEW_CHECKS
 from viewer.check_run import CheckRun
 from viewer.checks import Check, MaxRelativeError
 
@@ -113,4 +114,5 @@ CHECKS = tuple(
              "same segments of the z = 0.13 slice, canonically sorted: measured 3e-8..1.6e-6 of the grid size; "
              "the midpoint t = 0.5 breakage fails it (kept test)",
              params=p | {"slice": 0.13}, size=_SMALL, what="buffer") for name, p in CASES.items()]
+    + list(VIEW_CHECKS)
 )

@@ -16,48 +16,29 @@ from demos.marching_cubes import annotate
 from demos.marching_cubes.checks import CHECKS
 from demos.marching_cubes.notes import NOTES, STORIES
 from demos.marching_cubes.reference import (
+    CAMERA,
     FIELDS,
+    box_segments,
+    case_triangles,
     centres,
     grid_points,
     marching_squares,
     sample_slice,
     square_cases,
 )
-from demos.marching_cubes.tables import (
-    CUBE_CORNERS,
-    CUBE_EDGES,
-    CUBE_TABLE,
-    CUBE_TRIANGLE_COUNT,
-    SQUARE_TABLE,
-)
+from demos.marching_cubes.shading import line_px
+from demos.marching_cubes.tables import CUBE_CORNERS, CUBE_TABLE, CUBE_TRIANGLE_COUNT, SQUARE_TABLE
 from viewer.demo import Demo, Frame
 from viewer.draw import Dots, Lines, ThickLines, ortho_2d
 from viewer.gl import VertexArray, capture
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, Int, ParamError, Schema, Values, Vec
 
-BG = (0.08, 0.09, 0.12)
-PANEL_BG = (0.11, 0.12, 0.16)
+BG = annotate.BG
+PANEL_BG = annotate.PANEL_BG
 FIELD_VIEWS = ("split", "squares", "cubes")  # the views that extract the field's iso surface
 METABALLS = {"field": "metaballs", "view": FIELD_VIEWS}  # where the metaball parameters matter
-EXACT_RES = 200  # the "exact" analytic contour: marching squares at 200² cells (≤ 0.01 off)
-# 16 dim case colours for the cells (0 and 15, no crossing, stay dark)
-CASE_COLORS = np.array([[0.12, 0.13, 0.17]] + [
-    [0.20 + 0.18 * ((c * 5) % 3), 0.18 + 0.12 * ((c * 7) % 4), 0.22 + 0.11 * ((c * 3) % 5)] for c in range(1, 15)
-] + [[0.16, 0.22, 0.38]], dtype=np.float64)
-
-
-def box_segments(lo: float = -1.0, hi: float = 1.0) -> np.ndarray:
-    """The 12 edges of the cube ``[lo, hi]^3``: ``(12, 2, 3)`` float64."""
-    c = lo + (hi - lo) * CUBE_CORNERS
-    return c[CUBE_EDGES]
-
-
-def case_triangles(case: int) -> np.ndarray:
-    """The triangles of one cube case in ``[-1, 1]^3`` with crossings at edge midpoints: ``(t, 3, 3)``."""
-    mid = -1.0 + CUBE_CORNERS[CUBE_EDGES].sum(axis=1)  # 2 · midpoint − 1
-    rows = CUBE_TABLE[case][: CUBE_TRIANGLE_COUNT[case]]
-    return mid[rows]
+EXACT_RES = annotate.EXACT_RES
 
 
 class MarchingCubesDemo(Demo):
@@ -67,7 +48,7 @@ class MarchingCubesDemo(Demo):
     topics = ("implicit representation", "isosurface", "marching squares", "marching cubes",
               "linear interpolation", "metaballs")
     uses_camera = True
-    camera_defaults = {"yaw": 35.0, "pitch": 25.0, "distance": 4.6, "target": (0.0, 0.0, 0.0)}
+    camera_defaults = CAMERA
     checks = CHECKS
     notes = NOTES
     stories = STORIES
@@ -209,23 +190,24 @@ class MarchingCubesDemo(Demo):
         frame.clear((x0, y0, w, h), BG)
         self.labels.begin(frame)
         self.thick.scale = self.dots.scale = max(h / 540, 0.25)
-        view = self.values.view
-        if view == "split" and h > w:  # a tall view (the window between its panels): slice above, mesh below
-            half = h // 2
-            self._draw_squares(frame, (x0, y0 + h - half, w, half))
-            self._draw_cubes(frame, (x0, y0, w, h - half))
-        elif view == "split":
-            half = w // 2
-            self._draw_squares(frame, (x0, y0, half, h))
-            self._draw_cubes(frame, (x0 + half, y0, w - half, h))
-        elif view == "squares":
-            self._draw_squares(frame, (x0, y0, w, h))
-        elif view == "cubes":
-            self._draw_cubes(frame, (x0, y0, w, h))
-        else:
-            self._draw_case(frame, (x0, y0, w, h))
+        self._shown = {"size": (w, h), "origin": (x0, y0)}  # where each panel drew (for explain)
+        draw = {"squares": self._draw_squares, "cubes": self._draw_cubes, "case": self._draw_case}
+        for kind, (px, py, pw, ph) in annotate.panels(self.values.view, (w, h)):
+            draw[kind](frame, (x0 + px, y0 + py, pw, ph))
         self.ctx.disable(moderngl.DEPTH_TEST)
         frame.use()
+
+    def _record(self, frame: Frame, kind: str, rect: tuple[int, int, int, int]) -> None:
+        x0, y0 = frame.rect[:2]
+        self._shown[kind] = (rect[0] - x0, rect[1] - y0, rect[2], rect[3])
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The cell, its corner values and case (slice), or the triangle, N, L and Lambert (3D)."""
+        from demos.marching_cubes.explain import explain_pixel
+
+        shown = getattr(self, "_shown", {})
+        return explain_pixel(self.values, pixel, size, camera, shown if shown.get("size") == tuple(size) else None,
+                             max(size[1] / 540, 0.25))
 
     def _draw_squares(self, frame: Frame, rect: tuple[int, int, int, int]) -> None:
         ctx = self.ctx
@@ -235,6 +217,7 @@ class MarchingCubesDemo(Demo):
         top = annotate.title(self.labels, rect, "marching squares",
                              f"the slice z = {v.slice:.2f}: {n}×{n} cells, iso {v.iso:g}")
         sq, _ = annotate.squares_plot(self.labels, annotate.below_title(rect, top), v.show_exact)
+        self._record(frame, "squares", sq)
         side = sq[2]
         ctx.disable(moderngl.DEPTH_TEST)
         ctx.enable(moderngl.BLEND)
@@ -251,7 +234,7 @@ class MarchingCubesDemo(Demo):
             x_lo, x_hi, y_lo, y_hi = g[ii], g[ii + 1], g[jj], g[jj + 1]
             quads = np.stack([np.stack(p, -1) for p in ((x_lo, y_lo), (x_hi, y_lo), (x_hi, y_hi),
                                                         (x_lo, y_lo), (x_hi, y_hi), (x_lo, y_hi))], axis=2)
-            cols = np.repeat(CASE_COLORS[cases.reshape(-1)], 6, axis=0)
+            cols = np.repeat(annotate.CASE_COLORS[cases.reshape(-1)], 6, axis=0)
             self.lines.draw(mvp, quads.reshape(-1, 2), cols, mode=moderngl.TRIANGLES)
         ticks = np.array([[[t, -1.0], [t, 1.0]] for t in g] + [[[-1.0, t], [1.0, t]] for t in g])
         self.thick.segments(mvp, ticks, (0.42, 0.45, 0.55, 1.0), 1.0, vp)
@@ -283,13 +266,14 @@ class MarchingCubesDemo(Demo):
         top = annotate.title(self.labels, rect, "marching cubes", f"{v.resolution}³ cells, "
                              f"{self._mesh_vertices // 3} triangles from the GPU, iso {v.iso:g}")
         rect = annotate.below_title(rect, top)
+        self._record(frame, "cubes", rect)
         _x, _y, w, h = rect
         mvp = self._camera_mvp(frame, w, h)
         ctx.viewport = rect
         ctx.enable(moderngl.DEPTH_TEST)
         if self._mesh_vao is not None:
             self.mesh_prog.set(u_mvp=mvp, u_wireframe=int(self.values.wireframe),
-                               u_line_px=max(1.0, 1.2 * h / 540))
+                               u_line_px=line_px(h))
             self._mesh_vao.render(moderngl.TRIANGLES, vertices=self._mesh_vertices)
         self.thick.segments(mvp, box_segments(), (0.55, 0.6, 0.7, 1.0), 2.0, (w, h))
         s = self.values.slice
@@ -309,6 +293,7 @@ class MarchingCubesDemo(Demo):
         top = annotate.title(self.labels, rect, "case table", f"case {case} = {case:08b}₂: corners inside "
                              f"{corners}; {count} triangle{'s' * (count != 1)}")
         rect = annotate.below_title(rect, top)
+        self._record(frame, "case", rect)
         _x, _y, w, h = rect
         mvp = self._camera_mvp(frame, w, h)
         ctx.viewport = rect
@@ -316,7 +301,7 @@ class MarchingCubesDemo(Demo):
         tris = case_triangles(self.values.case)
         if len(tris):
             self._case_vbo.write(tris.astype("f4").tobytes())
-            self.mesh_prog.set(u_mvp=mvp, u_wireframe=1, u_line_px=max(1.0, 1.5 * h / 540))
+            self.mesh_prog.set(u_mvp=mvp, u_wireframe=1, u_line_px=line_px(h, case_view=True))
             self._case_vao.render(moderngl.TRIANGLES, vertices=3 * len(tris))
         self.thick.segments(mvp, box_segments(), (0.7, 0.74, 0.82, 1.0), 2.5, (w, h))
         cols = np.where(inside[:, None], [0.25, 0.45, 1.0, 1.0], [0.92, 0.92, 0.95, 1.0])

@@ -19,11 +19,13 @@ from demos.marching_cubes.tables import (
     CUBE_CORNERS,
     CUBE_EDGES,
     CUBE_TABLE,
+    CUBE_TRIANGLE_COUNT,
     SQUARE_CORNERS,
     SQUARE_EDGES,
     SQUARE_TABLE,
 )
 
+CAMERA = {"yaw": 35.0, "pitch": 25.0, "distance": 4.6, "target": (0.0, 0.0, 0.0)}  # the demo's home view
 FIELDS = ("metaballs", "torus", "sphere", "gyroid", "marschner_lobb")
 BLOB_SCALE = 0.18      # s in exp(-|p - c|² / s): one blob alone has radius sqrt(s ln 2) ≈ 0.35 at iso 0
 SPHERE_RADIUS = 0.6
@@ -214,3 +216,16 @@ def canonical_triangles(tris: np.ndarray, decimals: int = 4) -> np.ndarray:
     t = t[np.arange(len(t))[:, None], idx]
     key = np.round(t, decimals).reshape(len(t), -1)
     return t[np.lexsort(key.T[::-1])]
+
+
+def box_segments(lo: float = -1.0, hi: float = 1.0) -> np.ndarray:
+    """The 12 edges of the cube ``[lo, hi]^3``: ``(12, 2, 3)`` float64."""
+    c = lo + (hi - lo) * CUBE_CORNERS
+    return c[CUBE_EDGES]
+
+
+def case_triangles(case: int) -> np.ndarray:
+    """The triangles of one cube case in ``[-1, 1]^3`` with crossings at edge midpoints: ``(t, 3, 3)``."""
+    mid = -1.0 + CUBE_CORNERS[CUBE_EDGES].sum(axis=1)  # 2 · midpoint − 1
+    rows = CUBE_TABLE[case][: CUBE_TRIANGLE_COUNT[case]]
+    return mid[rows]

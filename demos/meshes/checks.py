@@ -56,6 +56,38 @@ def expected_view(run: CheckRun) -> dict[str, np.ndarray]:
     return {"image": img, "edge": edge_mask(raster.tri_id)}
 
 
+ORBITED = {"yaw": 140.0, "pitch": 40.0}  # orbited so that the lecture mesh's face 3 is edge-on to the light
+
+
+def orbited_camera() -> OrbitCamera:
+    return OrbitCamera(**(ref.CAMERA | ORBITED))
+
+
+def displayed_frame(run: CheckRun, camera: OrbitCamera | None = None) -> np.ndarray:
+    """The demo's whole frame as the window draws it (labels off): ``(h, w, 3)`` in [0, 1]."""
+    from viewer.render import render_image
+
+    return render_image(run.ctx, run.demo, run.size, camera=camera or check_camera(),
+                        labels=False).astype(np.float64) / 255.0
+
+
+def expected_frame(run: CheckRun, camera: OrbitCamera | None = None) -> dict[str, np.ndarray]:
+    """The CPU's frame (:func:`demos.meshes.frame.frame_reference`): the surface in the mesh rect
+    the window uses; overlays and tables ignored, triangle boundaries the edge mask."""
+    from demos.meshes.frame import frame_reference
+
+    f = frame_reference(run.values, run.size, camera or check_camera())
+    return {"image": f.image, "edge": f.edge, "ignore": f.ignore}
+
+
+def displayed_frame_orbited(run: CheckRun) -> np.ndarray:
+    return displayed_frame(run, orbited_camera())
+
+
+def expected_frame_orbited(run: CheckRun) -> dict[str, np.ndarray]:
+    return expected_frame(run, orbited_camera())
+
+
 def euler_change(run: CheckRun) -> float:
     """``max_k |χ(level k) − χ(level 0)|`` over levels 0..4 (0..2 for the nut) of the check's scheme
     and mesh, on the CPU: χ depends on the connectivity only, which no shader computes."""
@@ -123,6 +155,17 @@ CHECKS: tuple[Check, ...] = (
     Check("view_simplify", "check_view", expected_view, ImageClose(tol=2 / 255, max_fraction=0.001),
           WHY_VIEW + "; the two faces of the next collapse in their own colour",
           params={"mode": "simplify", "simplify_mesh": "nut", "collapses": 300}, size=(256, 192)),
+    Check("frame_lecture_tall", displayed_frame_orbited, expected_frame_orbited,
+          ImageClose(tol=2 / 255, max_fraction=0.001),
+          WHY_VIEW + "; the whole frame the window shows: in a tall view the mesh is the top 55 % (an offset "
+          "sub-view, the tables below it), orbited to yaw 140°, pitch 40° where the selected face 3 is "
+          "edge-on to the light (|n·l| = 0.002: its blue channel 0.2 · 0.3 is below 0.1, so a clamp from 0.1 "
+          "moves 4 % of the pixels); the overlays' pixels are ignored",
+          params={"mode": "lecture", "vertex": -1, "face": 3}, size=(192, 288)),
+    Check("frame_simplify_sphere", displayed_frame, expected_frame, ImageClose(tol=2 / 255, max_fraction=0.001),
+          WHY_VIEW + "; the whole frame at the home view, the cost-coloured edges ignored",
+          params={"mode": "simplify", "simplify_mesh": "ico_sphere", "target_faces": 24, "collapses": 102},
+          size=(256, 192)),
     Check("euler_loop", euler_change, _none, ScalarAtMost(0.0),
           "topology, not arithmetic: χ = V − E + F is an integer that subdivision must keep exactly "
           "(levels 0..4 of the open box, whose boundary rules are in play)",

@@ -20,6 +20,7 @@ from demos.meshes import scene
 from demos.meshes.checks import CHECKS, check_camera
 from demos.meshes.notes import NOTES, STORIES
 from demos.meshes.overlay import Overlay, table_hits
+from demos.meshes.scene import split_rect
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Dots, ThickLines
@@ -30,20 +31,6 @@ from viewer.params import Bool, Choice, Int, ParamError, Schema, Values
 TEX_WIDTH = 1024  # stencil.vert: u_width
 MAX_FACES = 70_000  # more than this (nut at Loop level 4: 268k) is refused: seconds per change on llvmpipe
 SUBDIVIDED = ("loop", "catmull_clark")
-
-
-def split_rect(w: int, h: int, mode: str, strip: int = 0,
-               ) -> tuple[tuple[int, int, int, int], tuple[int, int, int, int] | None]:
-    """``(mesh_rect, table_rect)`` in view pixels, top-left origin (x, y, w, h); the table only in
-    the lecture mode: right of the mesh in a wide view, below it in a tall one. The 3D view leaves
-    ``strip`` pixels at its bottom for the live numbers, so they cover nothing."""
-    if mode != "lecture":
-        return (0, 0, w, max(1, h - strip)), None
-    if w >= h:
-        mw = int(w * 0.5)
-        return (0, 0, mw, max(1, h - strip)), (mw, 0, w - mw, h)
-    mh = int(h * 0.55)
-    return (0, 0, w, max(1, mh - strip)), (0, mh, w, h - mh)
 
 
 def expected_faces(values: Values) -> int:
@@ -216,6 +203,7 @@ class MeshesDemo(Demo):
         self.ctx.disable(moderngl.DEPTH_TEST)
         self.ctx.scissor = None
         self._pick = (vp, (mx, my, mw, mh))
+        self._shown = ((w, h), (mx, my, mw, mh))  # the mesh rect drawn at this size (for explain)
         labels = []
         for text, p in view.labels:
             c = vp @ np.r_[p, 1.0]
@@ -225,6 +213,13 @@ class MeshesDemo(Demo):
         self.overlay.draw(frame, view, self.values, labels, table, mesh, numbers)
         self.ctx.disable(moderngl.BLEND)
         self.ctx.viewport = (x0, y0, w, h)
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The face under ``pixel``, its normal, the head light and the flat Lambert shade."""
+        from demos.meshes.explain import explain_pixel
+
+        shown = getattr(self, "_shown", None)
+        return explain_pixel(self.values, pixel, size, camera, shown[1] if shown and shown[0] == tuple(size) else None)
 
     # --- input ---------------------------------------------------------------------------------
     def mouse_press(self, x: float, y: float, button: int, size: tuple[int, int]) -> Updates | None:

@@ -219,3 +219,17 @@ def build_view(values) -> MeshView:
 def triangle_colors(view: MeshView) -> np.ndarray:
     """``(t, 3)`` base colour of every drawn triangle (its polygon's)."""
     return view.face_colors[view.tri_face]
+
+
+def split_rect(w: int, h: int, mode: str, strip: int = 0,
+               ) -> tuple[tuple[int, int, int, int], tuple[int, int, int, int] | None]:
+    """``(mesh_rect, table_rect)`` in view pixels, top-left origin (x, y, w, h); the table only in
+    the lecture mode: right of the mesh in a wide view, below it in a tall one. The 3D view leaves
+    ``strip`` pixels at its bottom for the live numbers, so they cover nothing."""
+    if mode != "lecture":
+        return (0, 0, w, max(1, h - strip)), None
+    if w >= h:
+        mw = int(w * 0.5)
+        return (0, 0, mw, max(1, h - strip)), (mw, 0, w - mw, h)
+    mh = int(h * 0.55)
+    return (0, 0, w, max(1, mh - strip)), (0, mh, w, h - mh)

@@ -21,6 +21,35 @@ ON_LINE = {"filter": "mitchell", "B": 0.2, "C": 0.4, "samples": "grid"}    # B +
 MARGIN = 3  # samples from the border left out of the ramp checks (the border has fewer samples)
 
 
+def displayed_frame(run: CheckRun) -> np.ndarray:
+    """The demo's whole frame as the window draws it (labels off), ``(h, w, 3)`` in [0, 1]."""
+    return run.render().astype(np.float64) / 255.0
+
+
+def expected_frame(run: CheckRun) -> dict[str, np.ndarray]:
+    """The four image panels where the window shows them (:mod:`demos.reconstruction.frame`)."""
+    from demos.reconstruction.frame import frame_reference
+
+    return frame_reference(run.values, run.size)
+
+
+def expected_plot(run: CheckRun) -> dict[str, np.ndarray]:
+    """The plot box drawn by the CPU (:mod:`demos.reconstruction.plot_frame`)."""
+    from demos.reconstruction.plot_frame import plot_reference
+
+    return plot_reference(run.values, run.size)
+
+
+WHY_PLOT = ("the plot as the window draws it: the CPU's kernels as thick_lines.geom's quads (max(width, 1) px, "
+            "square caps), the grid, the axes and both backgrounds; measured 0-2 pixels of 184 000 off (ties "
+            "on a curve's border), so 0.1 %; lines of at most 1 px, or a normal not at right angles, move "
+            "1.2-4 % of the pixels")
+WHY_FRAME = ("the image panels as the window shows them, each in its offset sub-view: recon.frag's textures "
+             "through show.frag, scaled into the panel (nearest at ≥ 1:1, bilinear in a thumbnail); measured "
+             "max 0.50/255 (8-bit rounding) on every pixel of the four panels, so 1.5/255; the words over the "
+             "frame are ignored")
+
+
 def _xs(xr: tuple[float, float]) -> np.ndarray:
     dx = (xr[1] - xr[0]) / scene.CURVE_POINTS
     return xr[0] + (np.arange(scene.CURVE_POINTS) + 0.5) * dx
@@ -169,4 +198,15 @@ CHECKS: tuple[Check, ...] = (
           "maximum |B + 2C − 1| / (6√3) = 0.0962 falls between pixels): the unity checks above are not vacuous",
           params={"filter": "mitchell", "B": 0.0, "C": 0.0, "samples": "grid"}, what="scalar"),
     *(_edge_check(n) for n in ref.FILTER_NAMES),
+    Check("plot_kernels", displayed_frame, expected_plot, ImageClose(tol=2 / 255, max_fraction=0.001), WHY_PLOT,
+          params={"view": "kernels"}, size=(640, 360)),
+    Check("plot_step_response", displayed_frame, expected_plot, ImageClose(tol=2 / 255, max_fraction=0.001),
+          WHY_PLOT + "; the step responses in the top-left panel of the default view (an offset sub-view)",
+          params={"plot": "step response", "filter": "lanczos", "compare": "box"}, size=(480, 320)),
+    Check("frame_thumbnails", displayed_frame, expected_frame, ImageClose(tol=1.5 / 255, max_fraction=0.0),
+          WHY_FRAME + "; 112-pixel thumbnails of the default view (bilinear minification)", size=(480, 320)),
+    Check("frame_images_magnified", displayed_frame, expected_frame, ImageClose(tol=1.5 / 255, max_fraction=0.0),
+          WHY_FRAME + "; the images view with 256-pixel panels at 1:1 (nearest), jittered, out-of-range colours",
+          params={"view": "images", "display": "out of range", "samples": "jittered", "filter": "lanczos",
+                  "row1": "edge"}, size=(560, 640)),
 )

@@ -117,6 +117,12 @@ class ReconstructionDemo(Demo):
         self._draw_overlay(frame, stats)
         self.ctx.viewport = view
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """pbrt's weighted average behind an image pixel; the kernels' or (B, C)'s numbers elsewhere."""
+        from demos.reconstruction.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size)
+
     def _plot_frame(self, frame: Frame, p: scene.Panel, xr, yr, xstep: float, ystep: float
                     ) -> tuple[np.ndarray, tuple[int, int, int, int]]:
         rect = scene.gl_rect(p.body, frame.rect)
