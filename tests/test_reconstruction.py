@@ -268,3 +268,20 @@ def test_a_broken_shader_fails_its_checks(ctx, broken_shaders, tmp_path, path, o
         assert not r.error, (name, r.error)
         assert not r.passed, (name, r.value)
         assert {p.name for p in r.artifacts} >= {"reference.png", "gpu.png"}
+
+
+def test_no_labels_leaves_out_exactly_the_words(ctx, shaders):
+    from demos.reconstruction.frame import overlay_alpha
+    from viewer.render import render_image
+
+    inst = instantiate(ctx, Registry().load("reconstruction"), shaders)
+    try:
+        size = (800, 500)
+        words = render_image(ctx, inst.demo, size, labels=True).astype(int)
+        bare = render_image(ctx, inst.demo, size, labels=False).astype(int)
+        changed = np.abs(words - bare).max(axis=-1) > 0
+        covered = overlay_alpha(inst.demo.values, size)
+        assert changed.sum() > 500, "the words are drawn with labels on"
+        assert not (changed & ~covered).any(), "--no-labels changes nothing but the words"
+    finally:
+        inst.release()

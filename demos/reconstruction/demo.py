@@ -181,6 +181,10 @@ class ReconstructionDemo(Demo):
         self.dots.draw(mvp, np.array([[v.B, v.C]]), (1.0, 1.0, 1.0, 1.0), 15.0, ring_px=2.5)
 
     def _draw_overlay(self, frame: Frame, stats: dict) -> None:
+        """The words (titles, ticks, legends, ranges), unless the frame is drawn without labels
+        (``cglab shot --no-labels``, the checks): they grow with the view, so ``--scale 2`` doubles them."""
+        if not frame.labels:
+            return
         w, h = frame.view_size
         rounded = {k: tuple(round(x, 4) for x in s) for k, s in stats.items()}
         key = ((w, h), tuple(sorted(self.values.to_json().items())), tuple(sorted(rounded.items())))
