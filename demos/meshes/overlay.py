@@ -28,6 +28,7 @@ HILITE = (0.27, 0.24, 0.12)
 SMALL = 240  # views less tall than this (at scale 1) show only their title
 Rect = tuple[float, float, float, float]
 Run = tuple[str, Sequence[float]]
+READABLE = 8  # px: smaller table text cannot be read on a projector (nor on a laptop)
 _ROWS = 1 + 1 + 10 + 1.4 + 1 + 8 + 1.6  # table lines: heading, column heads, 10 vertices, gap, heading, 8, key
 
 
@@ -168,6 +169,13 @@ class Overlay:
         if not lab.enabled:
             return
         rect = frame.rect
+        if px < READABLE:  # a tiny view (panels open on a small screen): say how to read them instead
+            hint = lab.px((0, 0, w, int(w * 0.5625)), 0.9)
+            lines = ["The tables are too small here:", "Tab hides the panels", "(or enlarge the window)"]
+            hint = min(lab.fit(line, hint, w - 8, 0.6)[1] for line in lines)
+            for i, line in enumerate(lines):
+                lab.text(rect, line, x0 + w / 2, y0 + h / 2 + (i - 1) * hint * 1.4, hint, TEXT, "cc", NO_BOX)
+            return
         bold = int(px * 1.1)
         y = y0 + pad * 0.5
         lab.text(rect, "Vertex list: printed faces  |  derived from the face list", x0 + pad, y, bold, TEXT,
