@@ -66,6 +66,63 @@ def signature(draw_data: Any, key: Any = None, index_size: int = 2) -> bytes:
     return h.digest()
 
 
+def covered_rects(draw_data: Any) -> list[tuple[int, int, int, int]]:
+    """Where the UI draws: per draw list (one per imgui window) the union of its commands' clip
+    rectangles, as GL rects ``(x, y, w, h)`` in framebuffer pixels (bottom-left origin). Only these
+    are composited, so the 3D view between the panels costs nothing."""
+    sx, sy = draw_data.framebuffer_scale.x, draw_data.framebuffer_scale.y
+    ox, oy = draw_data.display_pos.x, draw_data.display_pos.y
+    fb_h = draw_data.display_size.y * sy
+    out = []
+    for i in range(draw_data.cmd_lists_count):
+        cmds = draw_data.cmd_lists[i].cmd_buffer
+        x0 = y0 = float("inf")
+        x1 = y1 = float("-inf")
+        for j in range(cmds.size()):
+            c = cmds[j]
+            if c.elem_count == 0:
+                continue
+            r = c.clip_rect
+            x0, y0, x1, y1 = min(x0, r.x), min(y0, r.y), max(x1, r.z), max(y1, r.w)
+        if x1 <= x0 or y1 <= y0:
+            continue
+        left, right = int((x0 - ox) * sx), int(np.ceil((x1 - ox) * sx))
+        top, bottom = int((y0 - oy) * sy), int(np.ceil((y1 - oy) * sy))
+        out.append((left, int(fb_h) - bottom, right - left, bottom - top))
+    return out
+
+
+def _minus(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> list[tuple[int, int, int, int]]:
+    """The parts of rect ``a`` outside rect ``b`` (at most four rects; ``(x, y, w, h)``)."""
+    ax0, ay0, ax1, ay1 = a[0], a[1], a[0] + a[2], a[1] + a[3]
+    bx0, by0, bx1, by1 = b[0], b[1], b[0] + b[2], b[1] + b[3]
+    if bx0 >= ax1 or bx1 <= ax0 or by0 >= ay1 or by1 <= ay0:
+        return [a]
+    out = []
+    if by0 > ay0:
+        out.append((ax0, ay0, ax1 - ax0, by0 - ay0))
+    if by1 < ay1:
+        out.append((ax0, by1, ax1 - ax0, ay1 - by1))
+    y0, y1 = max(ay0, by0), min(ay1, by1)
+    if bx0 > ax0:
+        out.append((ax0, y0, bx0 - ax0, y1 - y0))
+    if bx1 < ax1:
+        out.append((bx1, y0, ax1 - bx1, y1 - y0))
+    return out
+
+
+def disjoint(rects: list[tuple[int, int, int, int]]) -> list[tuple[int, int, int, int]]:
+    """The same area as ``rects`` in rects that do not overlap: a premultiplied texel composited
+    twice would darken, so a tooltip over a panel must be drawn once."""
+    out: list[tuple[int, int, int, int]] = []
+    for r in rects:
+        pieces = [r]
+        for done in out:
+            pieces = [p for q in pieces for p in _minus(q, done)]
+        out.extend(p for p in pieces if p[2] > 0 and p[3] > 0)
+    return out
+
+
 def textures_settled(draw_data: Any) -> bool:
     """True when no texture the draw data uses waits for the backend (create / update / destroy)."""
     from imgui_bundle import imgui
@@ -87,6 +144,7 @@ class UICache:
         self.drawn = 0  # frames that rasterised the draw lists
         self.reused = 0  # frames that composited the cached texture
         self._sig: bytes | None = None
+        self._rects: list[tuple[int, int, int, int]] = []
         self._at = 0.0
         self._tex: moderngl.Texture | None = None
         self._fbo: moderngl.Framebuffer | None = None
@@ -126,23 +184,26 @@ class UICache:
             render(draw_data)
             self._sig, self._at = sig, now
             self.drawn += 1
+            self._rects = disjoint(covered_rects(draw_data))
         else:
             self.reused += 1
         screen.use()
-        self._composite(size)
+        self._composite(size, self._rects)
         return fresh
 
-    def _composite(self, size: tuple[int, int]) -> None:
+    def _composite(self, size: tuple[int, int], rects: list[tuple[int, int, int, int]]) -> None:
         ctx = self.ctx
         assert self._tex is not None
-        ctx.scissor = None
         ctx.viewport = (0, 0, *size)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
         self._tex.use(0)
         self._prog["u_ui"] = 0
-        self._vao.render(moderngl.TRIANGLE_STRIP)
+        for rect in rects:
+            ctx.scissor = rect
+            self._vao.render(moderngl.TRIANGLE_STRIP)
+        ctx.scissor = None
         ctx.disable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
 
