@@ -57,15 +57,25 @@ def ensure_display() -> subprocess.Popen | None:
     return proc
 
 
+def user_env() -> dict[str, str]:
+    """The environment a user's shell has: bytecode caching on (some sandboxes and CI images set
+    PYTHONDONTWRITEBYTECODE, which makes every start compile cglab's ~60 modules, ~0.1-0.3 s)."""
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
 def cold_start_windowed(runs: int, workdir: Path) -> tuple[list[float], list[float]]:
-    """Seconds from spawn to the first frame; and the app's own figure (App() to first frame)."""
+    """Seconds from spawn to the first frame; and the app's own figure (App() to first frame). One
+    start first, not counted, writes the bytecode caches a user's second start finds."""
     spawn_to_frame, in_app = [], []
-    for _ in range(runs):
+    for i in range(runs + 1):
         t0 = time.perf_counter()
         proc = subprocess.Popen([*_cglab(), "run", "projection", "--frames", "2", "--shots-dir", str(workdir)],
-                                stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=workdir)
+                                stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=workdir,
+                                env=user_env())
         for line in proc.stdout:
-            if "first frame" in line:
+            if "first frame" in line and i > 0:
                 spawn_to_frame.append(time.perf_counter() - t0)
                 m = re.search(r"first frame (\d+) ms", line)
                 if m:
@@ -80,7 +90,7 @@ def cold_start_headless(runs: int, workdir: Path) -> list[float]:
     for i in range(runs):
         t0 = time.perf_counter()
         subprocess.run([*_cglab(), "shot", "projection", "--out", str(workdir / f"shot{i}.png")],
-                       check=True, capture_output=True, cwd=workdir, timeout=120)
+                       check=True, capture_output=True, cwd=workdir, timeout=120, env=user_env())
         out.append(time.perf_counter() - t0)
     return out
 
