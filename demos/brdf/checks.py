@@ -14,6 +14,8 @@ import numpy as np
 
 from demos.brdf import reference as ref
 from demos.brdf import scene
+from demos.brdf.displayed import area_classes, cpu_area_classes, cpu_frame, lobe_frame, shown_frame
+from demos.brdf.low_n import cpu_low_n, gpu_low_n
 from demos.brdf.reference import CAMERA_DEFAULTS, CHECK_MATERIALS
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
@@ -233,6 +235,21 @@ def _area_gpu(estimator: str) -> Callable[[CheckRun], dict]:
     return actual
 
 
+def _pooled_gpu(estimator: str) -> Callable[[CheckRun], dict]:
+    """The mean of the displayed estimate over the floor and its standard error ``√(Σ se²)/m``: ``(1,)``."""
+    def actual(run: CheckRun) -> dict:
+        out = _area_gpu(estimator)(run)
+        keep = ~out["ignore"]
+        return {"image": out["image"][keep].mean(keepdims=True),
+                "se": np.sqrt((out["se"][keep] ** 2).sum(keepdims=True)) / keep.sum()}
+    return actual
+
+
+def _pooled_exact(run: CheckRun) -> np.ndarray:
+    e = _exact_floor(run)
+    return e["image"][~e["ignore"]].mean(keepdims=True)
+
+
 def _points_gpu(run: CheckRun) -> np.ndarray:
     """The point-light sum on the floor pixels away from outlines: ``(m,)``."""
     out = _area_gpu("points")(run)
@@ -290,6 +307,9 @@ _EQ_WHY = ("float32 GLSL against float64 numpy on 2048 (ωo, ωi) pairs per mate
 CHECKS: tuple[Check, ...] = (
     Check("evaluate", _gpu_column(0, CHI2_MATERIALS), _cpu("f", CHI2_MATERIALS), MaxRelativeError(2e-5, scale=1.0),
           _EQ_WHY.format("4.6e-6"), size=(8, 8), what="buffer"),
+    Check("evaluate_low_n_and_horizon", gpu_low_n, cpu_low_n, MaxRelativeError(2e-5),
+          _EQ_WHY.format("< 1e-6") + "; n = 1: the normalisations (Blinn–Phong's N(n)) vary most with n; a "
+          "quarter of ωi and of ωo below the horizon, where f_r = 0", size=(8, 8), what="buffer"),
     Check("pdf", _gpu_column(1, CHI2_MATERIALS), _cpu("pdf", CHI2_MATERIALS), MaxRelativeError(1e-4, scale=1.0),
           _EQ_WHY.format("3.6e-5") + " (ωi above the horizon, where Blinn–Phong's 1/(4 ωo·H) stays finite)",
           size=(8, 8), what="buffer"),
@@ -332,6 +352,22 @@ CHECKS: tuple[Check, ...] = (
             "(t-tests, Šidák over the pixels; measured: all pass)",
             params={**_SKY, **_m(k)}, size=(64, 64), what="image")
       for k in ("lambert", "phong", "retro")),
+    *(Check(f"radiance_{name}_displayed", shown_frame, cpu_frame, ImageClose(2.5 / 255, 0.0),
+            "the frame the window shows (sphere, and under the sky its standard-error heat map) against numpy "
+            "with the shader's own seeds: equal to the 8-bit display's rounding (silhouette and arrow aside)",
+            params={"view": "radiance", "render_scale": 1.0, **over}, size=(64, 24) if "sky" in name else (32, 24))
+      for name, over in (("sun", {"material": "blinn_phong", "n": 8.0, "exposure": 1.5}),
+                         ("sky_lambert", {"light": "sky", "material": "lambert", "kd": 0.8, "spp": 4}),
+                         ("sky_retro", {"light": "sky", "material": "retro", "kd": 0.2, "ks": 0.8, "n": 6.0,
+                                        "spp": 4}))),
+    Check("lobe_displayed", shown_frame, lobe_frame, ImageClose(2.5 / 255, 0.0),
+          "the lobe view's pixels (the lobe's colours, the panels, the slices' backgrounds) against the "
+          "inspector's CPU computation, away from silhouettes and lines", params={"n": 6.0}, size=(72, 48)),
+    Check("area_what_is_seen", area_classes, cpu_area_classes, ImageClose(1e-4, 0.0),
+          "which surface each pixel of the displayed area pass shows (floor, ball, the light's underside L_e "
+          "or top 0.1 L_e, nothing) against a numpy ray cast: exact away from outlines",
+          params={"view": "area", "shape": "square", "light_size": 0.8, "left": "points", "k": 1},
+          size=(48, 36)),
     Check("area_points_sum", _points_gpu, cpu_point_sum, MaxRelativeError(5e-5),
           "the displayed K×K point-light sum (K = 3) against numpy's: the same midpoint rule (measured "
           "1.4e-5, float32 sums of 1/d²)", params={**_SQUARE, "left": "points", "k": 3}, size=(64, 48), what="buffer"),
@@ -345,6 +381,11 @@ CHECKS: tuple[Check, ...] = (
             "~1360 pixels (t-tests, Šidák over the pixels: a single max-|z| test is too strict for by-area "
             "samples, half of them 0)",
             params={**(_SQUARE if shape == "square" else _SPHERE), "left": est}, size=(64, 48), what="image")
+      for shape in scene.SHAPES for est in ("area", "solid_angle")),
+    *(Check(f"area_{shape}_by_{est}_pooled", _pooled_gpu(est), _pooled_exact, MeanWithinCI(),
+            "the same estimate's mean over the floor within its pooled confidence interval (z-test, "
+            "p ≥ 0.01): per-pixel tests miss a few-% bias that ~1360 pixels together resolve",
+            params={**(_SQUARE if shape == "square" else _SPHERE), "left": est}, size=(64, 48), what="scalar")
       for shape in scene.SHAPES for est in ("area", "solid_angle")),
     Check("solid_angle_beats_area", variance_ratio, _none, ScalarAtLeast(5.0),
           "a spherical light by area wastes the far half and carries 1/d² and cos θ_l: the variance of one "

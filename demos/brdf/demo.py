@@ -158,7 +158,7 @@ class BrdfDemo(Demo):
         self.lines = ThickLines(gl)
         self.overlay = Overlay(gl)
         self.lobe = LobeView(gl, self.capture_in, self.lines, self.overlay)
-        self.lights = LightViews(gl, self.lines)
+        self.lights = LightViews(gl, self.lines, self.overlay.labels)
 
     # --- GPU computations for the checks (the shaders the pictures use) -------------------------
     def gpu_capture(self, m: ref.Material, wo: np.ndarray, wi: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -198,11 +198,19 @@ class BrdfDemo(Demo):
         """The lobe mesh as ``brdf/lobe.vert`` displaces it: ``(n, 4)`` local position and f."""
         return self.lobe.capture_lobe(material_from_values(values), ref.direction(values.theta_i, values.phi_i))
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The lecture's computation for ``pixel``: the lobe's f_r, the sphere's L_o, the area light's E."""
+        from demos.brdf.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera, getattr(self, "_scale", 1.0))
+
     # --- drawing ---------------------------------------------------------------------------------
     def render(self, frame: Frame) -> None:
         v = self.values
         frame.use()
         frame.clear(frame.rect, BACKGROUND)
+        self.overlay.labels.begin(frame)
+        self._scale = frame.scale
         self.lines.scale = float(np.clip(frame.rect[3] / 540, 0.35, 2.0))
         m = material_from_values(v)
         if v.view == "lobe":

@@ -12,12 +12,13 @@ from typing import Any
 import numpy as np
 
 from demos.brdf import scene
-from demos.brdf.overlay import DIM, Text, text_px
+from demos.brdf.overlay import DIM, Text, fit, text_px
 from demos.brdf.passes import Display, EstimatePass, material_uniforms
 from demos.brdf.reference import BACKGROUND, Material
 from viewer.camera import OrbitCamera
 from viewer.demo import Frame
-from viewer.draw import ThickLines, ortho_2d
+from viewer.draw import ThickLines
+from viewer.labels import Labels
 
 ESTIMATOR_CODE = {name: i for i, name in enumerate(scene.ESTIMATORS)}
 ESTIMATOR_TITLE = {"points": "{k}×{k} point lights (the lecture's sum)", "area": "random points by area, N = {spp}",
@@ -66,6 +67,12 @@ def _scaled(rect, scale: float) -> tuple[int, int]:
     return max(1, round(rect[2] * scale)), max(1, round(rect[3] * scale))
 
 
+def heat(t: np.ndarray) -> np.ndarray:
+    """``display.frag``'s heat ramp (black → red → yellow → white) at ``t`` in [0, 1]: ``(n, 3)``."""
+    t = np.clip(np.asarray(t, dtype=np.float64), 0, 1)
+    return np.stack([np.clip(3 * t, 0, 1), np.clip(3 * t - 1, 0, 1), np.clip(3 * t - 2, 0, 1)], -1)
+
+
 def standard_error(est: np.ndarray, spp: int) -> np.ndarray:
     """√(var/N) of the lit pixels (not the light itself) of an estimate ``(h, w, 4)``: ``(m,)``."""
     cov = est[..., 2] > 0.9
@@ -73,30 +80,24 @@ def standard_error(est: np.ndarray, spp: int) -> np.ndarray:
 
 
 class LightViews:
-    def __init__(self, gl, lines: ThickLines) -> None:
+    def __init__(self, gl, lines: ThickLines, labels: Labels) -> None:
         self.radiance = EstimatePass(gl, "brdf/radiance.frag")
         self.area = EstimatePass(gl, "brdf/area.frag")
         self.display = Display(gl)
         self.lines = lines
+        self.labels = labels
         self.stats: dict[str, Any] = {}
 
-    def _colour_bar(self, frame: Frame, rect, vmax: float, label: str) -> list[Text]:
-        """A heat colour bar along the bottom of ``rect`` from 0 to ``vmax``."""
-        px = text_px(frame.rect[3])
-        x, y, w, _ = rect
-        bar = (x + w // 6, y + int(0.6 * px), max(8, 2 * w // 3), max(4, int(0.7 * px)))
-        frame.ctx.viewport = bar
-        t = np.linspace(0, 1, 65)
-        col = np.stack([np.clip(3 * t, 0, 1), np.clip(3 * t - 1, 0, 1), np.clip(3 * t - 2, 0, 1), np.ones_like(t)], 1)
-        pts = np.stack([t, np.full_like(t, 0.5)], 1)
-        self.lines.draw(ortho_2d(0, 1, 0, 1), pts, col, bar[3] / max(self.lines.scale, 1e-6), (bar[2], bar[3]))
-        bx, by = _top_left(frame, bar)
-        s = int(px * 0.8)
-        return [Text("0", bx - 4, by + bar[3] / 2, s, DIM, "rm", box=True),
-                Text(f"{vmax:.3g} {label}", bx + bar[2] + 4, by + bar[3] / 2, s, DIM, "lm", box=True)]
+    def _colour_bar(self, rect, vmax: float, px: int) -> None:
+        """The heat map's colour bar along the bottom of ``rect`` (over the background below the
+        scene), 0 to ``vmax``; ``px``: the view's text size. A thumbnail's cell has no room for one."""
+        if rect[3] < 120:
+            return
+        self.labels.colorbar(rect, heat(np.linspace(0, 1, 64)), 0.0, vmax, "standard error √(Var/N)",
+                             where="bottom", px=max(int(px * 0.8), 7))
 
     def draw_radiance(self, frame: Frame, v, m: Material) -> list[Text]:
-        px = text_px(frame.rect[3])
+        px = text_px(frame.rect[3], frame.scale)
         sky = v.light == "sky"
         cells = _grid(frame.rect, 2 if sky else 1, 1, 2)
         main = cells[0]
@@ -122,10 +123,10 @@ class LightViews:
         else:
             title = (f"Sun from θ = {v.theta_i:.0f}°, φ = {v.phi_i:.0f}°, E = {v.sun_e:g}",
                      "L_o = f_r(ωo, ωi) E cos θi")
-        out = [Text(title[0], x0 + 8, y0 + 6, px, box=True),
+        out = fit([Text(title[0], x0 + 8, y0 + 6, px, box=True),
                Text(title[1], x0 + 8, y0 + 6 + 1.4 * px, px, box=True),
                Text(f"material: {m['type']}   exposure ×{v.exposure:g}   mean L_o = {mean:.4g}",
-                    x0 + 8, y0 + 6 + 2.8 * px, int(px * 0.85), DIM, box=True)]
+                    x0 + 8, y0 + 6 + 2.8 * px, int(px * 0.85), DIM, box=True)], main[2] - 16)
         if sky:
             se = standard_error(est, v.spp)
             vmax = float(np.percentile(se, 99)) if se.size else 1.0
@@ -135,14 +136,14 @@ class LightViews:
             x1, y1 = _top_left(frame, cells[1])
             note = ("Lambert: f_r cos θi / p = k_d for every sample: zero variance" if m["type"] == "lambert"
                     else "it falls as 1/√N: 4× the samples, half the noise")
-            out += [Text(f"Standard error √(Var/N), mean {self.stats['mean standard error']:.3g}",
+            out += fit([Text(f"Standard error √(Var/N), mean {self.stats['mean standard error']:.3g}",
                          x1 + 8, y1 + 6, px, box=True),
-                    Text(note, x1 + 8, y1 + 6 + 1.4 * px, int(px * 0.85), DIM, box=True)]
-            out += self._colour_bar(frame, cells[1], vmax, "")
+                    Text(note, x1 + 8, y1 + 6 + 1.4 * px, int(px * 0.85), DIM, box=True)], cells[1][2] - 16)
+            self._colour_bar(cells[1], vmax, px)
         return out
 
     def draw_area(self, frame: Frame, v, m: Material) -> list[Text]:
-        px = text_px(frame.rect[3])
+        px = text_px(frame.rect[3], frame.scale)
         cells = _grid(frame.rect, 2, 2, 2)
         ests, texs = {}, {}
         for side, est_name, cell in (("left", v.left, cells[0]), ("right", v.right, cells[1])):
@@ -156,21 +157,21 @@ class LightViews:
         out: list[Text] = []
         self.stats = {}
         for side, est_name, top, low in (("left", v.left, cells[0], cells[2]), ("right", v.right, cells[1], cells[3])):
-            self.display.draw(low, texs[side], 1, vmax=vmax, spp=v.spp if est_name != "points" else 1,
-                              background=BACKGROUND)
+            self.display.draw(low, texs[side], 1, vmax=vmax,
+                              spp=v.spp if est_name != "points" else 1, background=BACKGROUND)
             x0, y0 = _top_left(frame, top)
             title = ESTIMATOR_TITLE[est_name].format(k=v.k, spp=v.spp)
             lit = ests[side][..., 0][ests[side][..., 2] > 0.9]  # lit surfaces, not the light itself
-            out += [Text(title, x0 + 8, y0 + 6, px, box=True),
-                    Text(f"{v.shape} light, L_e = {v.le:g}   mean L_o = {lit.mean() if lit.size else 0:.4g}",
-                         x0 + 8, y0 + 6 + 1.4 * px, int(px * 0.85), DIM, box=True)]
+            out += fit([Text(title, x0 + 8, y0 + 6, px, box=True),
+                        Text(f"{v.shape} light, L_e = {v.le:g}   mean L_o = {lit.mean() if lit.size else 0:.4g}",
+                             x0 + 8, y0 + 6 + 1.4 * px, int(px * 0.85), DIM, box=True)], top[2] - 16)
             x1, y1 = _top_left(frame, low)
             mean_se = float(se[side].mean()) if se[side].size else 0.0
             self.stats[f"mean standard error ({side}: {est_name})"] = mean_se
             var1 = float(np.mean(ests[side][..., 1][ests[side][..., 2] > 0.9])) if lit.size else 0.0
             what = (("Deterministic: no variance.", "Its error is bias: bands in the penumbra") if est_name == "points"
                     else (f"Standard error √(Var/N), mean {mean_se:.3g}", f"variance of one sample, mean {var1:.3g}"))
-            out += [Text(what[0], x1 + 8, y1 + 6, px, box=True),
-                    Text(what[1], x1 + 8, y1 + 6 + 1.4 * px, int(px * 0.85), DIM, box=True)]
-            out += self._colour_bar(frame, low, vmax, "")
+            out += fit([Text(what[0], x1 + 8, y1 + 6, px, box=True),
+                        Text(what[1], x1 + 8, y1 + 6 + 1.4 * px, int(px * 0.85), DIM, box=True)], low[2] - 16)
+            self._colour_bar(low, vmax, px)
         return out

@@ -9,7 +9,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from demos.brdf.overlay import DIM, Overlay, Text, text_px
+from demos.brdf.overlay import DIM, Overlay, Text, fit, text_px
 from demos.brdf.passes import material_uniforms
 from demos.brdf.reference import Material, direction, evaluate, mirror_direction
 from viewer.demo import Frame
@@ -54,6 +54,35 @@ def slice_directions(phi_i: float) -> tuple[np.ndarray, np.ndarray]:
     return th, d
 
 
+def lobe_layout(rect: tuple[int, int, int, int]) -> tuple[tuple[int, int, int, int], ...]:
+    """GL rects of the 3D lobe (left), the polar slice (top right) and the graph (bottom right) in ``rect``."""
+    x, y, w, h = rect
+    left = (x, y, max(1, int(w * 0.56)), h)
+    right_w = w - left[2]
+    return left, (x + left[2], y + h // 2, right_w, h - h // 2), (x + left[2], y, right_w, h // 2)
+
+
+def polar_plot_rect(rect: tuple[int, int, int, int], px: int) -> tuple[int, int, int, int]:
+    """The polar plot's GL rect (a half disc: x in [−1, 1], y in [0, 1]) inside the top-right panel ``rect``."""
+    x, y, w, h = rect
+    size = max(8, int(min(w * 0.42, h - 2.4 * px - 3.2 * px)))
+    cx, cy = x + w // 2, y + int(2.8 * px)
+    return (cx - size, cy, 2 * size, size)
+
+
+def graph_plot_rect(rect: tuple[int, int, int, int], px: int) -> tuple[int, int, int, int]:
+    """The graph's GL rect (θo from −90° to 90° across, f_r up) inside the bottom-right panel ``rect``."""
+    x, y, w, h = rect
+    ml, mb, mt, mr = int(4.2 * px), int(2.6 * px), int(2.4 * px), int(1.2 * px)
+    return (x + ml, y + mb, max(8, w - ml - mr), max(8, h - mb - mt))
+
+
+def graph_top(fmax: float) -> tuple[float, float]:
+    """The graph's value axis: ``(step, top)`` round numbers above ``1.08 f_max``."""
+    step = _nice(fmax * 1.08 / 4)
+    return step, step * np.ceil(fmax * 1.08 / step)
+
+
 class LobeView:
     def __init__(self, gl: GLResources, capture_in, lines: ThickLines, overlay: Overlay) -> None:
         self.gl = gl
@@ -96,11 +125,7 @@ class LobeView:
 
     # --- drawing ---------------------------------------------------------------------------
     def draw(self, frame: Frame, m: Material, theta_i: float, phi_i: float, scale: float) -> list[Text]:
-        x, y, w, h = frame.rect
-        left = (x, y, max(1, int(w * 0.56)), h)
-        right_w = w - left[2]
-        top = (x + left[2], y + h // 2, right_w, h - h // 2)
-        bottom = (x + left[2], y, right_w, h // 2)
+        left, top, bottom = lobe_layout(frame.rect)
         wi = direction(theta_i, phi_i)
         texts = self._lobe(frame, left, m, wi, theta_i, phi_i, scale)
         th, f = self.slice_values(m, wi, phi_i)
@@ -131,7 +156,7 @@ class LobeView:
             self.vao.render(moderngl.TRIANGLES, vertices=self.n_index)
             ctx.disable(moderngl.DEPTH_TEST)
         ctx.scissor = None
-        px = text_px(frame.rect[3])
+        px = text_px(frame.rect[3], frame.scale)
 
         def at(p, text, color):
             c = mvp @ np.r_[p, 1.0]
@@ -145,8 +170,8 @@ class LobeView:
 
         what = ("δ: all light leaves along R" if m["type"] == "mirror"
                 else f"radius ∝ f_r(ωo, ωi), max {fmax:.3g} sr⁻¹")
-        out = [Text(f"3D lobe: light from θi = {theta_i:.0f}°, φi = {phi_i:.0f}°", 8, 6, px, box=True),
-               Text(what, 8, 6 + 1.4 * px, int(px * 0.9), DIM, box=True)]
+        out = fit([Text(f"3D lobe: light from θi = {theta_i:.0f}°, φi = {phi_i:.0f}°", 8, 6, px, box=True),
+                   Text(what, 8, 6 + 1.4 * px, int(px * 0.9), DIM, box=True)], rect[2] - 16)
         out += at(np.array([0, 1.42, 0]), "N", NORMAL_T)
         out += at(wiw * 1.08, "ωi (light)", LIGHT_T)
         out += at(rw * 1.08, "R(ωi)", MIRROR_T)
@@ -154,12 +179,9 @@ class LobeView:
 
     def _polar(self, frame: Frame, rect, th, f, theta_i, m: Material, scale) -> list[Text]:
         frame.clear((rect[0] + 2, rect[1] + 2, rect[2] - 4, rect[3] - 4), PANEL[:3])
-        px = text_px(frame.rect[3])
-        top_px = 2.4 * px
-        x, y, w, h = rect
-        size = max(8, int(min(w * 0.42, h - top_px - 3.2 * px)))
-        cx, cy = x + w // 2, y + int(2.8 * px)
-        plot = (cx - size, cy, 2 * size, size)
+        px = text_px(frame.rect[3], frame.scale)
+        x, y, _w, h = rect
+        plot = polar_plot_rect(rect, px)
         self.gl.ctx.viewport = plot
         mvp = ortho_2d(-1.0, 1.0, 0.0, 1.0)
         vp = (plot[2], plot[3])
@@ -183,7 +205,8 @@ class LobeView:
         def px_of(u, v):
             return plot[0] - fx + (u + 1) / 2 * plot[2], fy - (plot[1] + v * plot[3])
 
-        out = [Text("Plane of incidence (polar): f_r(ωo, ωi) against θo", x - fx + 8, fy - (y + h) + 6, px, box=True)]
+        out = fit([Text("Plane of incidence (polar): f_r(ωo, ωi) against θo", x - fx + 8, fy - (y + h) + 6, px,
+                        box=True)], rect[2] - 16)
         small = int(px * 0.8)
         for deg in range(-90, 91, 30):
             tt = np.radians(deg)
@@ -192,18 +215,16 @@ class LobeView:
             out.append(Text(f"{rr * fmax:.3g}", *px_of(-rr, -0.03), small, DIM, "mt"))
         out.append(Text("f_r (sr⁻¹) on the rings", *px_of(-0.75, -0.03 - 1.2 * small / plot[3]), small, DIM, "mt"))
         out.append(Text("light side ← θo → mirror side", *px_of(0.55, -0.03), small, DIM, "mt"))
-        return out
+        return out if plot[3] >= 5 * px else out[:1]  # a thumbnail's plot has no room for its ticks
 
     def _graph(self, frame: Frame, rect, th, f, theta_i, m: Material, scale) -> list[Text]:
         frame.clear((rect[0] + 2, rect[1] + 2, rect[2] - 4, rect[3] - 4), PANEL[:3])
-        px = text_px(frame.rect[3])
-        x, y, w, h = rect
-        ml, mb, mt, mr = int(4.2 * px), int(2.6 * px), int(2.4 * px), int(1.2 * px)
-        plot = (x + ml, y + mb, max(8, w - ml - mr), max(8, h - mb - mt))
+        px = text_px(frame.rect[3], frame.scale)
+        x, y, _w, h = rect
+        plot = graph_plot_rect(rect, px)
         self.gl.ctx.viewport = plot
         fmax = float(np.max(f)) if np.max(f) > 0 else 1.0
-        step = _nice(fmax * 1.08 / 4)
-        top = step * np.ceil(fmax * 1.08 / step)
+        step, top = graph_top(fmax)
         mvp = ortho_2d(-90, 90, 0, top)
         vp = (plot[2], plot[3])
         for deg in range(-90, 91, 30):
@@ -222,7 +243,7 @@ class LobeView:
             return plot[0] - fx + (u + 90) / 180 * plot[2], fy - (plot[1] + v / top * plot[3])
 
         small = int(px * 0.8)
-        out = [Text("The same slice: f_r against θo", x - fx + 8, fy - (y + h) + 6, px, box=True)]
+        out = fit([Text("The same slice: f_r against θo", x - fx + 8, fy - (y + h) + 6, px, box=True)], rect[2] - 16)
         out += [Text(f"{d}°", *px_of(d, 0), small, DIM, "mt") for d in range(-90, 91, 30)]
         out += [Text(f"{v:.3g}", plot[0] - fx - 4, px_of(0, v)[1], small, DIM, "rm") for v in ticks]
         out.append(Text("θo (negative: light side)", *px_of(0, 0), small, DIM, "ma"))
@@ -233,7 +254,7 @@ class LobeView:
                             px, WHITE_T, "mm", box=True))
         out.append(Text("light", *px_of(-theta_i, top), small, LIGHT_T, "mb"))
         out.append(Text("mirror", *px_of(theta_i, top), small, MIRROR_T, "mb"))
-        return out
+        return out if plot[3] >= 5 * px else out[:1]  # a thumbnail's plot has no room for its ticks
 
 
 def _rgba8(c) -> tuple[int, int, int, int]:

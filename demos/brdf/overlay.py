@@ -1,28 +1,31 @@
-"""The words in the picture: titles, axis labels, tick values and legends, drawn with Pillow into one
-RGBA texture per view and blended over it (so ``cglab shot`` and the gallery show them too).
+"""The words in the picture: titles, axis labels, tick values and legends of the brdf views.
 
-DejaVu Sans from matplotlib's package when it is installed (every machine then draws the same
-glyphs, with θ, ω, ρ, σ and ⁻¹), else the system's, else Pillow's bundled font.
+The views build a list of :class:`Text` items while they draw (positions in pixels of the view from
+its top-left, as a person reads a picture); :class:`Overlay` draws them with the framework's
+:class:`viewer.labels.Labels` into the frame, so they follow ``frame.scale`` (``cglab shot --scale 2``,
+``--ui-scale``) and vanish with ``frame.labels`` off (``--no-labels``), as every demo's words do.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import moderngl
-import numpy as np
-
 from viewer.gl import GLResources
-from viewer.labels import pil_font as font  # the labels' font (DejaVu Sans from matplotlib)
+from viewer.labels import BOX, NO_BOX, Labels
+from viewer.labels import text_px as _labels_px
 
 WHITE = (235, 237, 242, 255)
 DIM = (165, 170, 182, 255)
+_HORIZONTAL = {"l": "l", "m": "c", "r": "r"}
+_VERTICAL = {"a": "t", "t": "t", "m": "c", "s": "b", "b": "b", "d": "b"}
 
 
 @dataclass(frozen=True)
 class Text:
-    """``text`` at pixel ``(x, y)`` of the view (origin top-left); ``anchor`` as Pillow's ("la": left,
-    ascender; "mm": centred; "rm": right-middle; "ms": centre-baseline); ``box``: a dark backing."""
+    """``text`` at pixel ``(x, y)`` of the view (origin top-left); ``anchor`` as Pillow's, horizontal then
+    vertical ("la": left, ascender; "mm": centred; "rm": right-middle; "ms": centre-baseline); ``box``:
+    a dark backing; ``color`` RGBA 0–255; ``width``: the most pixels it may take (0: any), the text
+    shrinks to fit (down to 7 px) or is left out, so a thumbnail's titles never spill into the next view."""
 
     text: str
     x: float
@@ -31,61 +34,38 @@ class Text:
     color: tuple[int, int, int, int] = WHITE
     anchor: str = "la"
     box: bool = False
+    width: float = 0.0
 
 
-def text_px(h: int) -> int:
-    """Body text height for a view ``h`` pixels tall (readable on a projector, fits a thumbnail)."""
-    return int(np.clip(round(h / 36), 7, 22))
+def fit(items: list[Text], width: float) -> list[Text]:
+    """``items`` limited to ``width`` pixels each (a sub-view's titles: its width less the margins)."""
+    return [Text(t.text, t.x, t.y, t.px, t.color, t.anchor, t.box, max(float(width), 1.0)) for t in items]
 
 
-def render_texts(size: tuple[int, int], items: tuple[Text, ...]) -> np.ndarray:
-    """The texts as an ``(h, w, 4)`` uint8 RGBA image, top row first."""
-    from PIL import Image, ImageDraw
+def text_px(h: int, scale: float = 1.0) -> int:
+    """Body text height for a view ``h`` pixels tall drawn at ``scale`` (:func:`viewer.labels.text_px`)."""
+    return _labels_px(h, scale)
 
-    w, h = size
-    boxes = Image.new("RGBA", (w, h), (0, 0, 0, 0))
-    ink = Image.new("RGBA", (w, h), (0, 0, 0, 0))
-    bd, td = ImageDraw.Draw(boxes), ImageDraw.Draw(ink)
-    for t in items:
-        f = font(t.px)
-        if t.box:
-            l, top, r, b = td.textbbox((t.x, t.y), t.text, font=f, anchor=t.anchor)
-            pad = max(2, t.px // 4)
-            bd.rectangle((l - pad, top - pad, r + pad, b + pad), fill=(8, 9, 12, 190))
-        td.text((t.x, t.y), t.text, font=f, fill=t.color, anchor=t.anchor)
-    return np.asarray(Image.alpha_composite(boxes, ink))
+
+def labels_anchor(anchor: str) -> str:
+    """Pillow's two-letter anchor (horizontal, vertical) as :meth:`Labels.text`'s (vertical, horizontal)."""
+    return _VERTICAL.get(anchor[1:2], "t") + _HORIZONTAL.get(anchor[0:1], "l")
 
 
 class Overlay:
-    """Blends :class:`Text` items over a view; the texture is rebuilt only when they change."""
+    """Draws :class:`Text` items into the frame through :class:`~viewer.labels.Labels`."""
 
     def __init__(self, gl: GLResources) -> None:
-        self.gl = gl
-        self.program = gl.program("common/blit.vert", "common/blit.frag")
-        tri = gl.buffer(np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]], dtype="f4"))
-        self.vao = gl.vertex_array(self.program, [(tri, "2f", "in_position")])
-        self._cache: dict[tuple, moderngl.Texture] = {}
+        self.labels = Labels(gl)
 
     def draw(self, rect: tuple[int, int, int, int], items: list[Text] | tuple[Text, ...]) -> None:
-        """Draw ``items`` over the view ``rect`` (x, y, w, h; GL's bottom-left origin)."""
-        items = tuple(items)
-        if not items or rect[2] < 8 or rect[3] < 8:
-            return
-        key = (rect[2], rect[3], items)
-        tex = self._cache.get(key)
-        if tex is None:
-            if len(self._cache) >= 8:
-                self.gl.release(self._cache.pop(next(iter(self._cache))))
-            img = render_texts((rect[2], rect[3]), items)
-            tex = self.gl.texture((rect[2], rect[3]), 4, np.ascontiguousarray(img[::-1]).tobytes())
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._cache[key] = tex
-        ctx = self.gl.ctx
-        ctx.viewport = rect
-        ctx.disable(moderngl.DEPTH_TEST)
-        ctx.enable(moderngl.BLEND)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        tex.use(0)
-        self.program.set(u_image=0)
-        self.vao.render(moderngl.TRIANGLES)
-        ctx.disable(moderngl.BLEND)
+        """Draw ``items`` over the view ``rect`` (x, y, w, h; GL's bottom-left origin); call
+        ``self.labels.begin(frame)`` first (the demo does, once per frame)."""
+        for t in items:
+            px = max(int(t.px), 7)
+            while t.width and px > 7 and self.labels.size(t.text, px)[0] > t.width:
+                px = max(int(px * 0.85), 7)
+            if t.width and self.labels.size(t.text, px)[0] > t.width:
+                continue
+            self.labels.text(rect, t.text, t.x, t.y, px, tuple(c / 255 for c in t.color[:3]),
+                             labels_anchor(t.anchor), BOX if t.box else NO_BOX)

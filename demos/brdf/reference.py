@@ -344,3 +344,29 @@ def sampler_cells(m: Material, wo: np.ndarray, n_mu: int = 32, n_phi: int = 64,
     pool[: n_mu // 2] = True
     cells[pool] = mass_below_horizon(m, o) / pool.sum()
     return cells, pool
+
+
+# --- the shaders' random streams ---------------------------------------------------------------
+
+def pcg(v: np.ndarray | int) -> np.ndarray:
+    """PCG's hash of ``shaders/common/random.glsl`` (O'Neill; Jarzynski & Olano 2020) on uint32."""
+    with np.errstate(over="ignore"):
+        state = np.asarray(v, dtype=np.uint32) * np.uint32(747796405) + np.uint32(2891336453)
+        word = ((state >> ((state >> np.uint32(28)) + np.uint32(4))) ^ state) * np.uint32(277803737)
+    return (word >> np.uint32(22)) ^ word
+
+
+def seed_state(pixel: tuple[int, int], seed: int) -> np.ndarray:
+    """``shaders/brdf/random.glsl``'s ``seed_state``: the stream of pixel (x, y) (GL's y up) under ``seed``."""
+    with np.errstate(over="ignore"):
+        return pcg(np.uint32(pixel[0]) + pcg(np.uint32(pixel[1]) + pcg(np.uint32(seed))))
+
+
+def stream_uniforms(state: np.ndarray, n: int) -> np.ndarray:
+    """The next ``n`` numbers of ``rand(s)``: ``s = pcg(s)``, ``(s >> 8) / 2²⁴`` in [0, 1): ``(n,)`` float64."""
+    out = np.empty(n)
+    s = np.uint32(state)
+    for k in range(n):
+        s = pcg(s)
+        out[k] = float(s >> np.uint32(8)) / 16777216.0
+    return out

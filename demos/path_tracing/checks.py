@@ -23,9 +23,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from demos.path_tracing.reference import PARTS, trace_reference
+from demos.path_tracing.reference import PARTS, camera_of, same_seed_image, trace_reference
+from demos.path_tracing.views import SLOTS, layout
 from viewer.check_run import CheckRun
-from viewer.checks import Check, Outcome, Output, _Bounded
+from viewer.checks import Check, ImageClose, Outcome, Output, _Bounded
 from viewer.stats import Furnace, WelchImages
 
 CPU_SEED = 20231
@@ -124,6 +125,31 @@ def partition_gpu(run: CheckRun) -> dict[str, Any]:
     return {"image": sum(p["image"] for p in parts), "var": sum(p["var"] for p in parts), "n": parts[0]["n"]}
 
 
+def srgb(c: np.ndarray) -> np.ndarray:
+    """``display.frag``'s encoding (clamped to [0, 1])."""
+    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    return np.where(c > 0.0031308, 1.055 * c ** (1 / 2.4) - 0.055, 12.92 * c)
+
+
+def shown_frame(run: CheckRun) -> np.ndarray:
+    """The window's frame (every sub-view of the view, without labels) as RGB in [0, 1]."""
+    return run.render().astype(np.float64) / 255.0
+
+
+def same_seed_frame(run: CheckRun) -> np.ndarray:
+    """The same frame on the CPU: each sub-view's estimate traced with the shader's own PCG streams
+    (:func:`same_seed_image`, at ``render_scale = 1`` so the display's lookup is one texel), exposed
+    and sRGB-encoded, laid out as the view lays it out."""
+    v = run.values
+    w, h = run.size
+    out = np.zeros((h, w, 3))
+    for slot, (x, y, rw, rh) in zip(SLOTS[v.view], layout(v.view, (0, 0, w, h)), strict=True):
+        params = {**_traced(v), "estimator": slot.estimator or v.estimator}
+        img = same_seed_image(params, camera_of({}), (rw, rh), v.spp, v.seed, slot.window)
+        out[h - y - rh:h - y, x:x + rw] = srgb(img * v.exposure)
+    return out
+
+
 # --- convergence rate ------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
@@ -173,6 +199,11 @@ _WHY_FURNACE = ("pbrt-v4's furnace: L = L_e / (1 − a) = 1 exactly; 256 spp ove
 _WHY_WELCH = ("two unbiased estimators of the same pixel differ only by noise: Welch's t per pixel and channel, "
               "Šidák-corrected, and ≥ 99.75 % of pixels must pass (viewer.stats)")
 
+_WHY_SEEDS = ("the displayed frame against the CPU tracing the very same paths (the shader's PCG streams, "
+              "float64): equal to the 8-bit display's rounding, except where float32 and float64 round one "
+              "decision of a path apart (an edge hit, a roulette draw): at most 1 % of the pixels "
+              "(0 measured on llvmpipe)")
+
 CHECKS: tuple[Check, ...] = (
     Check("furnace_gpu_plain", furnace_gpu, _one, Furnace(0.025), _WHY_FURNACE,
           params={**FURNACE, "estimator": "plain", "spp": 256}, size=(16, 16)),
@@ -190,6 +221,16 @@ CHECKS: tuple[Check, ...] = (
     Check("partition_sums", partition_gpu, cpu_of_values(SLOPE_REF_SPP), WelchImages(),
           "P(p̄1) + P(p̄2) + Σ P(p̄i), traced separately, must equal the whole (CPU) up to noise: " + _WHY_WELCH,
           params={"spp": 256}, size=SLOPE_SIZE),
+    Check("same_seeds_estimators", shown_frame, same_seed_frame, ImageClose(2.5 / 255, 0.01), _WHY_SEEDS,
+          params={**ALL_MATERIALS, "view": "estimators", "spp": 4, "render_scale": 1.0}, size=(48, 16)),
+    Check("same_seeds_partition", shown_frame, same_seed_frame, ImageClose(2.5 / 255, 0.01), _WHY_SEEDS,
+          params={**ALL_MATERIALS, "view": "partition", "estimator": "nee", "spp": 4, "render_scale": 1.0,
+                  "exposure": 2.0}, size=(32, 24)),
+    Check("same_seeds_two_bounces", shown_frame, same_seed_frame, ImageClose(2.5 / 255, 0.01), _WHY_SEEDS +
+          "; max_bounces = 2 truncates every path (the roulette from bounce 1 ends most of them sooner)",
+          params={**ALL_MATERIALS, "max_bounces": 2, "rr_start": 1, "spp": 4, "render_scale": 1.0}, size=(16, 16)),
+    Check("same_seeds_furnace", shown_frame, same_seed_frame, ImageClose(2.5 / 255, 0.01), _WHY_SEEDS,
+          params={**FURNACE, "estimator": "mis", "spp": 4, "render_scale": 1.0, "exposure": 0.7}, size=(16, 16)),
     Check("rmse_slope", slope_gpu, slope_cpu, ConvergenceSlope(0.1),
           "an unbiased Monte Carlo estimate's RMSE falls as N^-1/2; a bias leaves a floor (slope → 0); ±0.1 "
           "covers the noise of seven MSEs, each over 1024 paths per pixel", params={}, size=SLOPE_SIZE),

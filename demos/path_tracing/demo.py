@@ -141,6 +141,12 @@ class PathTracingDemo(Demo):
         """More passes to trace before ``spp``: the window keeps drawing (and sleeps once converged)."""
         return any(acc.count < self.values.spp or acc.row > 0 for acc in self.slots.values()) or not self.slots
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The estimator for ``pixel`` with the shader's seeds: its texels, path 0's vertices, the mean."""
+        from demos.path_tracing.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera)
+
     # --- drawing ---------------------------------------------------------------------------------
     def render(self, frame: Frame) -> None:
         v = self.values

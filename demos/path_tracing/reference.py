@@ -166,9 +166,14 @@ class Tracer:
         return wi, pdf, weight
 
     # --- paths --------------------------------------------------------------------------------------
-    def radiance(self, o: np.ndarray, d: np.ndarray, rng: np.random.Generator, p: Mapping[str, Any]
-                 ) -> np.ndarray:
-        """``(n, 3, 3)``: the emitted, direct and indirect parts of each path's radiance."""
+    def radiance(self, o: np.ndarray, d: np.ndarray, rng: np.random.Generator | PcgStreams, p: Mapping[str, Any],
+                 record: list[dict[str, Any]] | None = None) -> np.ndarray:
+        """``(n, 3, 3)``: the emitted, direct and indirect parts of each path's radiance.
+
+        ``rng``: numpy's generator, or :class:`PcgStreams` (one GLSL stream per path, drawn in the
+        shader's order: 3 numbers for the light sample, 2 for the BSDF, 1 for the roulette).
+        ``record``: when given, path 0's vertices are appended (point, triangle, material, emitted and
+        next-event contributions, throughput), for "explain this pixel"."""
         n_paths = len(o)
         out = np.zeros((n_paths, 3, 3))
         beta = np.ones((n_paths, 3))
@@ -180,6 +185,13 @@ class Tracer:
 
         def add(rows: np.ndarray, length: int, value: np.ndarray) -> None:
             out[rows, min(length, 3) - 1] += value
+            if record is not None and len(rows) and rows[0] == 0 and record:
+                record[-1]["emitted" if length == depth + 1 else "nee"] = np.asarray(value[0])
+
+        def draw(k: int) -> np.ndarray:
+            if isinstance(rng, PcgStreams):
+                return rng.take(alive, k)
+            return rng.random((len(alive), k))
 
         for depth in range(bounces + 1):
             if not len(alive):
@@ -200,13 +212,16 @@ class Tracer:
                 with np.errstate(divide="ignore"):
                     light_pdf = t * t / (np.abs(cos_hit) * self.area)
                 w = np.where(specular[alive], 1.0, _power(last_pdf[alive], light_pdf))
+            if record is not None and len(alive) and alive[0] == 0:
+                record.append({"x": x[0], "triangle": int(tri[0]), "material": int(mat[0]), "beta": beta[0].copy(),
+                               "emitted": np.zeros(3), "nee": np.zeros(3), "mis weight": float(w[0])})
             add(alive, depth + 1, beta[alive] * le * w[:, None])
             if depth == bounces:
                 break
             wo = -dd
             n = ng * np.where(_dot(ng, wo) > 0, 1.0, -1.0)[:, None]
             xs = x + n * EPS
-            u3 = rng.random((len(alive), 3))
+            u3 = draw(3)
             if est != 0:
                 y, nl, le_y = self.sample_emitter(u3)
                 to = y - xs
@@ -224,19 +239,83 @@ class Tracer:
                     wl = _power(light_pdf, self.brdf_pdf(mat[vis], n[vis], wo[vis], wi[vis])) if est == 2 else 1.0
                     g = cos_s[vis] / light_pdf * wl  # cos θx / p_ω (p_ω already holds cos θy / d²)
                     add(alive[vis], depth + 2, beta[alive[vis]] * f * le_y[vis] * g[:, None])
-            wi, pdf, weight = self.brdf_sample(mat, n, wo, rng.random((len(alive), 2)))
+            wi, pdf, weight = self.brdf_sample(mat, n, wo, draw(2))
             go = weight.max(axis=1) > 0
             beta[alive] *= weight
             specular[alive] = self.s["kind"][mat] == MIRROR
             last_pdf[alive] = pdf
             if p["rr"] and depth + 1 >= int(p["rr_start"]):
                 q = np.minimum(beta[alive].max(axis=1), 0.95)
-                go &= rng.random(len(alive)) < q
+                go &= draw(1)[:, 0] < q
                 beta[alive] /= np.where(q > 0, q, 1.0)[:, None]
             side = np.where(_dot(ng, wi) > 0, 1.0, -1.0)[:, None]
             o[alive] = x + side * ng * EPS
             d[alive] = wi
             alive = alive[go]
+        return out
+
+
+def pcg(v: np.ndarray | int) -> np.ndarray:
+    """PCG's hash of ``shaders/common/random.glsl`` (O'Neill; Jarzynski & Olano 2020) on uint32."""
+    with np.errstate(over="ignore"):
+        state = np.asarray(v, dtype=np.uint32) * np.uint32(747796405) + np.uint32(2891336453)
+        word = ((state >> ((state >> np.uint32(28)) + np.uint32(4))) ^ state) * np.uint32(277803737)
+    return (word >> np.uint32(22)) ^ word
+
+
+def sample_state(x: np.ndarray, y: np.ndarray, seed: int, k: np.ndarray) -> np.ndarray:
+    """``shaders/path_tracing/random.glsl``: the streams of samples ``k`` of pixels (x, y) (GL's y up), broadcast."""
+    with np.errstate(over="ignore"):
+        inner = pcg(np.uint32(seed & 0xFFFFFFFF) + pcg(np.asarray(k, dtype=np.uint32)))
+        return pcg(np.asarray(x, dtype=np.uint32) + pcg(np.asarray(y, dtype=np.uint32) + inner))
+
+
+def same_seed_paths(tracer: Tracer, params: Mapping[str, Any], camera: OrbitCamera, size: tuple[int, int],
+                    xs: np.ndarray, ys: np.ndarray, spp: int, seed: int,
+                    record: list[dict[str, Any]] | None = None) -> np.ndarray:
+    """The ``spp`` paths of each pixel ``(xs, ys)`` (GL's y up) of a ``size`` trace exactly as ``trace.frag``
+    draws them (its PCG streams, its jitter, its order of random numbers): ``(len(xs) · spp, 3, 3)``
+    parts (emitted, direct, indirect), pixel-major. ``params``: the demo's values (:data:`DEFAULTS`)."""
+    p = {**DEFAULTS, **dict(params)}
+    xs, ys = (np.repeat(np.asarray(a, dtype=np.int64), spp) for a in (xs, ys))
+    k = np.tile(np.arange(spp), len(xs) // max(spp, 1))
+    streams = PcgStreams(sample_state(xs, ys, int(seed), k))
+    jitter = streams.take(np.arange(len(xs)), 2)
+    inv = np.linalg.inv(camera.projection(size[0] / max(size[1], 1)) @ camera.view())
+    ndc = (np.stack([xs, ys], 1) + jitter) / np.array(size, dtype=np.float64) * 2 - 1
+    q = np.c_[ndc, -np.ones(len(xs)), np.ones(len(xs))] @ inv.T
+    eye = np.asarray(camera.eye, dtype=np.float64)
+    d = q[:, :3] / q[:, 3:] - eye
+    d = d / np.linalg.norm(d, axis=1, keepdims=True)
+    return tracer.radiance(np.broadcast_to(eye, d.shape).copy(), d, streams, p, record)
+
+
+def same_seed_image(params: Mapping[str, Any], camera: OrbitCamera, size: tuple[int, int], spp: int, seed: int,
+                    window: tuple[int, int] = ALL_LENGTHS) -> np.ndarray:
+    """The GPU's own estimate of a ``size`` trace, reproduced on the CPU with its seeds (see
+    :func:`same_seed_paths`): ``(h, w, 3)`` float64 linear, top row first; only paths whose vertex
+    count is in ``window`` count (the partition view's sub-views)."""
+    p = {**DEFAULTS, **dict(params)}
+    w, h = int(size[0]), int(size[1])
+    yy, xx = np.mgrid[h - 1:-1:-1, 0:w]
+    parts = same_seed_paths(Tracer(build_scene(p)), p, camera, (w, h), xx.ravel(), yy.ravel(), spp, seed)
+    lo, hi = window
+    mask = np.array([lo <= 1 <= hi, lo <= 2 <= hi, hi >= 3])
+    return parts[:, mask].sum(axis=1).reshape(h, w, spp, 3).mean(axis=2)
+
+
+class PcgStreams:
+    """One GLSL ``rand`` stream per path: ``s = pcg(s)``, ``(s >> 8) / 2²⁴`` in [0, 1)."""
+
+    def __init__(self, states: np.ndarray) -> None:
+        self.s = np.asarray(states, dtype=np.uint32).copy()
+
+    def take(self, rows: np.ndarray, k: int) -> np.ndarray:
+        """The next ``k`` numbers of the streams ``rows``: ``(len(rows), k)`` float64."""
+        out = np.empty((len(rows), k))
+        for j in range(k):
+            self.s[rows] = pcg(self.s[rows])
+            out[:, j] = (self.s[rows] >> np.uint32(8)).astype(np.float64) / 16777216.0
         return out
 
 

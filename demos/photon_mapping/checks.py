@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from demos.photon_mapping import estimate as est
 from demos.photon_mapping import reference as ref
+from demos.photon_mapping import scene
+from demos.photon_mapping.pathtrace import path_trace
 from demos.photon_mapping.reference import GLOBAL
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, ImageClose, ScalarAtLeast, ScalarAtMost
@@ -110,6 +113,72 @@ def gpu_mean_difference(run: CheckRun) -> np.ndarray:
     return np.array([np.abs(ratio - 1.0).max()])
 
 
+# --- 6. the displayed views, pixel by pixel --------------------------------------------------------
+
+def shown_frame(run: CheckRun) -> np.ndarray:
+    """The window's frame without labels (one view filling it), RGB in [0, 1]."""
+    return run.render().astype(np.float64) / 255.0
+
+
+def _camera(size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    from viewer.camera import OrbitCamera
+
+    cam = OrbitCamera(**ref.CAMERA_DEFAULTS)
+    return cam.view(), cam.projection(size[0] / max(size[1], 1))
+
+
+def _cpu_estimate(run: CheckRun) -> est.EstimateImage:
+    """The picture from numpy's photons (same seeds as the GPU's) at the check's size (render_scale 1)."""
+    v = run.values
+    recs = ref.trace_photons(2 ** v.photons_log2, v.seed, v.power, v.sphere == "glass", v.objects)
+    view, proj = _camera(run.size)
+    return est.estimate_image(est.build_maps(recs), view, proj, run.size, v.power, v.n, v.n_caustic, v.mode,
+                              v.sphere == "glass", v.objects)
+
+
+def estimate_frame(run: CheckRun) -> np.ndarray:
+    return est.srgb(_cpu_estimate(run).radiance * run.values.exposure)
+
+
+def radius_frame(run: CheckRun) -> np.ndarray:
+    from demos.photon_mapping.views import RAMP
+
+    r = _cpu_estimate(run).radius.astype(np.float64)
+    colour = est.ramp_colour(np.clip(r / est.radius_range(r), 0, 1), RAMP)
+    return np.where((r > 0)[..., None], colour, np.asarray(scene.BACKGROUND))
+
+
+def reference_frame(run: CheckRun) -> np.ndarray:
+    v = run.values
+    view, proj = _camera(run.size)
+    img = path_trace(np.linalg.inv(proj @ view), np.linalg.inv(view)[:3, 3], run.size,
+                     scene.light_radiance(v.power), v.spp, v.seed, v.sphere == "glass", v.objects)
+    return est.srgb(img * v.exposure)
+
+
+def backdrop_frame(run: CheckRun) -> dict:
+    """The photons view's backdrop ``albedo × (0.22 + 0.3 |n·d|)`` by ray casting pixel centres; the light
+    (where the emitted photons are drawn) and every outline are left out."""
+    from viewer.compare import dilate, edge_mask
+    from viewer.rays import generate_rays
+
+    v = run.values
+    view, proj = _camera(run.size)
+    eye, d = generate_rays(view, proj, run.size)
+    d = d.reshape(-1, 3)
+    _, ids, n = scene.intersect(np.tile(eye, (len(d), 1)), d, spheres=v.objects)
+    base = np.where((ids == scene.ID_SPECULAR)[:, None], (0.35, 0.4, 0.45), scene.albedo(ids))
+    base = np.where((ids == scene.ID_LIGHT)[:, None], 1.0, base)
+    img = base * (0.22 + 0.3 * np.abs(np.sum(n * d, 1)))[:, None]
+    img = np.where((ids < 0)[:, None], 0.0, img).reshape(run.size[1], run.size[0], 3)
+    labels = ids.reshape(run.size[1], run.size[0])
+    return {"image": img, "ignore": dilate(labels == scene.ID_LIGHT, 2) | edge_mask(labels, 1)}
+
+
+_WHY_SHOWN = ("the frame the window shows against numpy's same computation: the estimate (and r) is numpy's "
+              "k-d tree search over the photons, the GPU's photons equal numpy's but for a grazing few "
+              "(0.2 %), which may move a handful of pixels; the rest is the display's 8-bit rounding")
+
 _BASE = {"seed": SEED, "photons_log2": 12, "power": 25.0}
 
 CHECKS = (
@@ -149,4 +218,16 @@ CHECKS = (
           "caustic fireflies)."
           " f_r = ρ instead of ρ/π is off by 3×.",
           params={**_BASE, "photons_log2": 16, "spp": 256}, size=(96, 72), what="scalar"),
+    Check("estimate_displayed", shown_frame, estimate_frame, ImageClose(2.5 / 255, 0.03), _WHY_SHOWN,
+          params={**_BASE, "view": "estimate", "render_scale": 1.0, "exposure": 1.5}, size=(48, 36)),
+    Check("radius_displayed", shown_frame, radius_frame, ImageClose(2.5 / 255, 0.03), _WHY_SHOWN,
+          params={**_BASE, "view": "radius", "render_scale": 1.0, "sphere": "mirror"}, size=(48, 36)),
+    Check("reference_displayed", shown_frame, reference_frame, ImageClose(2.5 / 255, 0.01),
+          "the reference view against pathtrace.frag's own paths on the CPU (same PCG streams, float64): "
+          "equal but where float32 sends a grazing path another way (measured 0.13 % of pixels)",
+          params={**_BASE, "view": "reference", "render_scale": 1.0, "spp": 4, "exposure": 0.8}, size=(32, 24)),
+    Check("backdrop_displayed", shown_frame, backdrop_frame, ImageClose(2.5 / 255, 0.0),
+          "the photons view's backdrop is a ray cast with flat shading: exact to 8-bit rounding away from "
+          "outlines and the light (where the emitted photons are drawn)",
+          params={**_BASE, "view": "photons", "show": "emitted", "photons_log2": 8}, size=(48, 36)),
 )

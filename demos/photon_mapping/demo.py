@@ -22,6 +22,7 @@ from demos.photon_mapping import estimate as est
 from demos.photon_mapping import reference as ref
 from demos.photon_mapping import scene
 from demos.photon_mapping.checks import CHECKS
+from demos.photon_mapping.estimate import radius_range
 from demos.photon_mapping.notes import NOTES
 from demos.photon_mapping.stories import STORIES
 from demos.photon_mapping.views import RAMP, Passes
@@ -51,13 +52,15 @@ def fitted_title(labels: Labels, rect: tuple[int, int, int, int], titles: tuple[
     return labels.title(rect, title, subtitle if fits(subtitle, 0.85) else "")
 
 
-def radius_range(radius: np.ndarray) -> float:
-    """The top of the radius view's colour bar: the 98th percentile of the radii shown, rounded up to
-    1, 2 or 5 × 10^k metres (so the bar's ticks stay round)."""
-    r = radius[radius > 0]
-    top = float(np.percentile(r, 98)) if r.size else 0.1
-    mag = 10.0 ** np.floor(np.log10(max(top, 1e-6)))
-    return float(min(s * mag for s in (1.0, 2.0, 5.0, 10.0) if s * mag >= top))
+def panels(view: str, rect: tuple[int, int, int, int]) -> dict[str, tuple[int, int, int, int]]:
+    """The GL rects of the panels ``view`` shows in ``rect``: the grid's four, or one."""
+    x, y, w, h = rect
+    if view != "grid":
+        return {view: rect}
+    hw, hh = w // 2, h // 2
+    return {"photons": (x, y + h - hh, hw, hh), "estimate": (x + hw, y + h - hh, w - hw, hh),
+            "radius": (x, y, hw, h - hh), "reference": (x + hw, y, w - hw, h - hh)}
+
 
 TITLES = {"full": "direct light by shadow rays + caustic map + global map", "all": "every stored photon",
           "global": "global map only", "caustic": "caustic map only"}
@@ -166,19 +169,20 @@ class PhotonMappingDemo(Demo):
     def render(self, frame: Frame) -> None:
         v = self.values
         labels = self.labels.begin(frame)
-        x, y, w, h = frame.rect
         frame.clear(frame.rect, scene.BACKGROUND)
-        names = ("photons", "estimate", "radius", "reference") if v.view == "grid" else (v.view,)
-        if v.view == "grid":
-            hw, hh = w // 2, h // 2
-            rects = [(x, y + h - hh, hw, hh), (x + hw, y + h - hh, w - hw, hh), (x, y, hw, h - hh),
-                     (x + hw, y, w - hw, h - hh)]
-        else:
-            rects = [frame.rect]
-        for name, rect in zip(names, rects, strict=True):
+        self._areas = (tuple(frame.rect), {})
+        for name, rect in panels(v.view, frame.rect).items():
             frame.use()
             self._panel(frame, labels, name, rect)
         frame.use()
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The radiance estimate (or the search radius) of the texel under ``pixel``, point by point."""
+        from demos.photon_mapping.explain import explain_pixel
+
+        held = getattr(self, "_areas", None)
+        areas = held[1] if held is not None and held[0] == (0, 0, *size) else panels(self.values.view, (0, 0, *size))
+        return explain_pixel(self, pixel, size, camera, areas)
 
     def _scaled(self, rect: tuple[int, int, int, int]) -> tuple[int, int]:
         s = self.values.render_scale
@@ -196,12 +200,14 @@ class PhotonMappingDemo(Demo):
                                               f"Photons: N = {n_total}", "Photons"),
                                f"showing: {v.show}; colour = RGB power Φ_p ÷ (Φ/N)")
             area = (x, y, w, max(h - top, 1))
+            self._areas[1][name] = area
             self._draw_points(frame, recs, kinds, area)
             return
         if name in ("estimate", "radius"):
             top = fitted_title(labels, rect, ("Estimate: L ≈ Σ (ρ/π) Φ_p / (π r²)", "Estimate") if name == "estimate"
                                else ("Search radius r: distance to the n-th photon", "Radius r"), self._subtitle(name))
             area = (x, y, w, max(h - top, 1))
+            self._areas[1][name] = area
             image = self.estimate(self._scaled(area), frame.camera)
             frame.use()
             if name == "estimate":
@@ -217,6 +223,7 @@ class PhotonMappingDemo(Demo):
         top = fitted_title(labels, rect, (f"Path-traced reference: {v.spp} paths per pixel", "Reference"),
                            "next-event estimation; caustics only by chance (noisy)")
         area = (x, y, w, max(h - top, 1))
+        self._areas[1][name] = area
         self.reference(self._scaled(area), frame.camera)
         frame.use()
         self.passes.show("reference", area, v.exposure)

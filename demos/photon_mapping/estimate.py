@@ -166,3 +166,30 @@ def estimate_image(maps: Maps, view: np.ndarray, projection: np.ndarray, size: t
             radius[vis.pixel[first]] = r[first]
     np.add.at(img, vis.pixel, contrib * vis.weight[:, None])
     return EstimateImage(img.reshape(h, w, 3).astype(np.float32), radius.reshape(h, w).astype(np.float32), counts)
+
+
+# --- how the views show it (display.frag), for the checks and the inspector ---------------------------
+
+def srgb(c: np.ndarray) -> np.ndarray:
+    """``display.frag``'s encoding of radiance × exposure (clamped to [0, 1])."""
+    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    return np.where(c > 0.0031308, 1.055 * c ** (1 / 2.4) - 0.055, 12.92 * c)
+
+
+def radius_range(radius: np.ndarray) -> float:
+    """The top of the radius view's colour bar: the 98th percentile of the radii shown, rounded up to
+    1, 2 or 5 × 10^k metres (so the bar's ticks stay round)."""
+    r = radius[radius > 0]
+    top = float(np.percentile(r, 98)) if r.size else 0.1
+    mag = 10.0 ** np.floor(np.log10(max(top, 1e-6)))
+    return float(min(s * mag for s in (1.0, 2.0, 5.0, 10.0) if s * mag >= top))
+
+
+def ramp_colour(f: np.ndarray, ramp: np.ndarray) -> np.ndarray:
+    """``ramp`` ``(k, 3)`` as a LINEAR-filtered, clamped texture read at ``f`` in [0, 1]: ``(..., 3)``."""
+    s = np.clip(np.asarray(f, dtype=np.float64) * len(ramp) - 0.5, 0, len(ramp) - 1)
+    i = np.floor(s).astype(int)
+    j = np.minimum(i + 1, len(ramp) - 1)
+    a = (s - i)[..., None]
+    ramp = np.asarray(ramp, dtype=np.float64)
+    return (1 - a) * ramp[i] + a * ramp[j]
