@@ -22,7 +22,6 @@ from demos.sampling.metropolis import (
     histogram_1d,
     metropolis,
     one_step,
-    pcg_hash,
     random_uniform,
     target_density,
 )
@@ -34,17 +33,6 @@ from viewer.render import instantiate, render_image
 from viewer.stats import chi2_from_counts
 
 MH = [c.name for c in DEMO.checks if c.name.startswith("metropolis_")]
-
-
-def _pcg_python(v: int) -> int:
-    state = (v * 747796405 + 2891336453) & 0xFFFFFFFF
-    word = (((state >> ((state >> 28) + 4)) ^ state) * 277803737) & 0xFFFFFFFF
-    return (word >> 22) ^ word
-
-
-def test_pcg_hash_wraps_like_glsl_uint():
-    v = np.array([0, 1, 2, 12345, 2**31, 2**32 - 1], dtype=np.uint32)
-    assert pcg_hash(v).tolist() == [_pcg_python(int(x)) for x in v]
 
 
 def test_random_numbers_are_uniform_and_independent_of_the_chain():

@@ -42,6 +42,8 @@ from typing import Any
 
 import numpy as np
 
+from viewer.random import pcg
+
 Material = Mapping[str, Any]
 TYPES = ("mirror", "lambert", "phong", "blinn_phong", "retro")
 LOBED = ("phong", "blinn_phong", "retro")
@@ -347,14 +349,6 @@ def sampler_cells(m: Material, wo: np.ndarray, n_mu: int = 32, n_phi: int = 64,
 
 
 # --- the shaders' random streams ---------------------------------------------------------------
-
-def pcg(v: np.ndarray | int) -> np.ndarray:
-    """PCG's hash of ``shaders/common/random.glsl`` (O'Neill; Jarzynski & Olano 2020) on uint32."""
-    with np.errstate(over="ignore"):
-        state = np.asarray(v, dtype=np.uint32) * np.uint32(747796405) + np.uint32(2891336453)
-        word = ((state >> ((state >> np.uint32(28)) + np.uint32(4))) ^ state) * np.uint32(277803737)
-    return (word >> np.uint32(22)) ^ word
-
 
 def seed_state(pixel: tuple[int, int], seed: int) -> np.ndarray:
     """``shaders/brdf/random.glsl``'s ``seed_state``: the stream of pixel (x, y) (GL's y up) under ``seed``."""

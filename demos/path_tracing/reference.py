@@ -31,6 +31,7 @@ import numpy as np
 
 from demos.path_tracing.scene import CAMERA_DEFAULTS, GLOSSY, LAMBERT, MIRROR, build_scene
 from viewer.camera import OrbitCamera
+from viewer.random import pcg
 
 ESTIMATORS = ("plain", "nee", "mis")
 ALL_LENGTHS = (1, 1 << 20)
@@ -253,14 +254,6 @@ class Tracer:
             d[alive] = wi
             alive = alive[go]
         return out
-
-
-def pcg(v: np.ndarray | int) -> np.ndarray:
-    """PCG's hash of ``shaders/common/random.glsl`` (O'Neill; Jarzynski & Olano 2020) on uint32."""
-    with np.errstate(over="ignore"):
-        state = np.asarray(v, dtype=np.uint32) * np.uint32(747796405) + np.uint32(2891336453)
-        word = ((state >> ((state >> np.uint32(28)) + np.uint32(4))) ^ state) * np.uint32(277803737)
-    return (word >> np.uint32(22)) ^ word
 
 
 def sample_state(x: np.ndarray, y: np.ndarray, seed: int, k: np.ndarray) -> np.ndarray:

@@ -17,12 +17,13 @@ from __future__ import annotations
 import numpy as np
 
 from demos.photon_mapping import scene
+from viewer.random import pcg, rand
 
 DEPTH = 8  # pathtrace.frag's u_depth
 
 
 def _rand(s: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    s[rows], u = scene.rand(s[rows])
+    s[rows], u = rand(s[rows])
     return u
 
 
@@ -51,8 +52,8 @@ def path_trace(inv_vp: np.ndarray, eye: np.ndarray, size: tuple[int, int], le: f
     xs, ys = np.repeat(xx.ravel(), spp), np.repeat(yy.ravel(), spp)
     k = np.tile(np.arange(spp), w * h)
     with np.errstate(over="ignore"):
-        s = scene.pcg(xs.astype(np.uint32) + scene.pcg(ys.astype(np.uint32) + scene.pcg(
-            np.uint32(seed) + scene.pcg(k.astype(np.uint32)))))
+        s = pcg(xs.astype(np.uint32) + pcg(ys.astype(np.uint32) + pcg(
+            np.uint32(seed) + pcg(k.astype(np.uint32)))))
     m = len(s)
     every = np.arange(m)
     jx = _rand(s, every)

@@ -38,6 +38,7 @@ from demos.photon_mapping.scene import (
     LIGHT_HALF,
     light_radiance,
 )
+from viewer.random import rand
 
 __all__ = [
     "BACKGROUND",
@@ -78,12 +79,12 @@ def trace_photons(count: int, seed: int, power: float, glass: bool = True, spher
     rec[:, :, 3] = NONE
     rec[:, :, 7] = -1
     s = scene.photon_states(count, seed)
-    s, u1 = scene.rand(s)
-    s, u2 = scene.rand(s)
+    s, u1 = rand(s)
+    s, u2 = rand(s)
     lx, lz = LIGHT_CENTRE
     o = np.stack([lx + (2.0 * u1 - 1.0) * LIGHT_HALF, np.ones(count), lz + (2.0 * u2 - 1.0) * LIGHT_HALF], axis=1)
-    s, u3 = scene.rand(s)
-    s, u4 = scene.rand(s)
+    s, u3 = rand(s)
+    s, u4 = rand(s)
     down = np.tile([0.0, -1.0, 0.0], (count, 1))
     d = scene.cosine_direction(down, u3, u4)
     phi = np.full((count, 3), power / max(count, 1))
@@ -104,7 +105,7 @@ def trace_photons(count: int, seed: int, power: float, glass: bool = True, spher
         spec = ids == ID_SPECULAR
         # specular vertex: one random number, a new direction, the power unchanged
         si = idx[spec]
-        s[si], u = scene.rand(s[si])
+        s[si], u = rand(s[si])
         dn = scene.specular_bounce(d[si], n[spec], u, glass)
         side = np.where(np.sum(dn * n[spec], axis=1) > 0.0, 1.0, -1.0)
         o[si] = p[spec] + (scene.EPS * side)[:, None] * n[spec]
@@ -116,9 +117,9 @@ def trace_photons(count: int, seed: int, power: float, glass: bool = True, spher
         rec[di, b, 3] = np.where(diffuse_before[di], GLOBAL, np.where(specular_before[di], CAUSTIC, DIRECT))
         rho = scene.albedo(ids[~spec])
         keep_p = rho.max(axis=1)
-        s[di], ur = scene.rand(s[di])
-        s[di], ua = scene.rand(s[di])
-        s[di], ub = scene.rand(s[di])
+        s[di], ur = rand(s[di])
+        s[di], ua = rand(s[di])
+        s[di], ub = rand(s[di])
         survive = ur < keep_p
         alive[di[~survive]] = False
         di, nd, pd, rho, keep_p, ua, ub = (x[survive] for x in (di, nd, pd, rho, keep_p, ua, ub))

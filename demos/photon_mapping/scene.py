@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from viewer.random import pcg
+
 BACKGROUND = (0.06, 0.065, 0.08)
 CAMERA_DEFAULTS = {"yaw": 0.0, "pitch": 0.0, "distance": 3.9, "target": (0.0, 0.0, 0.0), "fov": 38.0}
 
@@ -49,25 +51,10 @@ def light_radiance(power: float) -> float:
 
 # --- random numbers -----------------------------------------------------------------------------
 
-def pcg(v: np.ndarray) -> np.ndarray:
-    """The PCG hash of uint32 ``v`` (any shape), wrapping as uint32 arithmetic does in GLSL."""
-    v = np.asarray(v, dtype=_U32)
-    with np.errstate(over="ignore"):
-        state = v * _U32(747796405) + _U32(2891336453)
-        word = ((state >> ((state >> _U32(28)) + _U32(4))) ^ state) * _U32(277803737)
-    return (word >> _U32(22)) ^ word
-
-
 def photon_states(count: int, seed: int) -> np.ndarray:
     """The first state of photons ``0 .. count−1`` under ``seed``: ``pcg(i + pcg(seed))``, ``(count,)`` uint32."""
     with np.errstate(over="ignore"):
         return pcg(np.arange(count, dtype=_U32) + pcg(np.array([seed], dtype=_U32))[0])
-
-
-def rand(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """One uniform number in [0, 1) per state: ``(new states, u)``, u float64 with 24 random bits."""
-    s = pcg(states)
-    return s, (s >> _U32(8)).astype(np.float64) / 16777216.0
 
 
 # --- geometry -----------------------------------------------------------------------------------

@@ -30,6 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from viewer.random import pcg
+
 PROPOSALS = ("symmetric", "hastings", "no_hastings")
 KIND_ID = {"symmetric": 0, "hastings": 1, "no_hastings": 2}
 MAX_BUMPS = 8
@@ -102,23 +104,14 @@ def bin_probabilities_2d(edges: np.ndarray, bumps) -> np.ndarray:
 
 # --- counter-based random numbers (the same in GLSL) -----------------------------------------------
 
-def pcg_hash(v: np.ndarray) -> np.ndarray:
-    """The PCG hash (Jarzynski & Olano 2020) of ``uint32`` values, wrapping like GLSL's ``uint``."""
-    v = np.asarray(v, dtype=np.uint32)
-    with np.errstate(over="ignore"):
-        state = v * np.uint32(747796405) + np.uint32(2891336453)
-        word = ((state >> ((state >> np.uint32(28)) + np.uint32(4))) ^ state) * np.uint32(277803737)
-    return (word >> np.uint32(22)) ^ word
-
-
 def random_uniform(seed: int, chain: np.ndarray, step: int, k: int) -> np.ndarray:
     """The uniform ``ξ ∈ [0, 1)`` number ``k`` (0, 1: the mutation; 2: the acceptance) of ``step`` for
     each chain: ``hash(hash(hash(4·step + k) + seed) + chain)``, its top 24 bits over 2²⁴ (exact in
     float32). ``chain`` ``(n,)`` uint32; returns ``(n,)`` float64."""
     with np.errstate(over="ignore"):
-        h = pcg_hash(np.uint32((4 * step + k) & 0xFFFFFFFF) + np.zeros(1, np.uint32))
-        h = pcg_hash(h + np.uint32(seed & 0xFFFFFFFF))
-        h = pcg_hash(h + np.asarray(chain, dtype=np.uint32))
+        h = pcg(np.uint32((4 * step + k) & 0xFFFFFFFF) + np.zeros(1, np.uint32))
+        h = pcg(h + np.uint32(seed & 0xFFFFFFFF))
+        h = pcg(h + np.asarray(chain, dtype=np.uint32))
     return (h >> np.uint32(8)).astype(np.float64) / 16777216.0
 
 

@@ -1,6 +1,6 @@
 // The photon-mapping scene (demos/photon_mapping/scene.py, line for line): a box [-1, 1]^3 with five
 // one-sided walls (open front z = +1), a square light in the ceiling, a specular sphere (glass or
-// mirror) and a white Lambert sphere; and the PCG random numbers both sides share.
+// mirror) and a white Lambert sphere; the PCG random numbers both sides share are common/random.glsl's.
 const float EPS = 1e-4;
 const float IOR = 1.5;
 const float LIGHT_HALF = 0.25;
@@ -18,16 +18,7 @@ const float PI = 3.14159265358979;
 uniform bool u_spheres = true;   // false: the empty box (the flat-patch check)
 uniform bool u_glass = true;     // the specular sphere: glass (true) or a mirror
 
-uint pcg(uint v) {
-    uint state = v * 747796405u + 2891336453u;
-    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
-
-float rand(inout uint s) {
-    s = pcg(s);
-    return float(s >> 8u) * (1.0 / 16777216.0);
-}
+#include "common/random.glsl"
 
 int wall_axis(int k) { return k < 2 ? 1 : (k == 2 ? 2 : 0); }
 float wall_plane(int k) { return (k == 1 || k == 4) ? 1.0 : -1.0; }

@@ -7,17 +7,13 @@ uniform vec4 u_bumps[8];
 uniform int u_n_bumps;
 uniform int u_dim;
 
-uint pcg_hash(uint v) {
-    uint state = v * 747796405u + 2891336453u;
-    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
+#include "common/random.glsl"
 
 // uniform xi in [0, 1): draw k (0, 1: mutate; 2: accept) of step `step` of chain `chain`
 float random_uniform(uint seed, uint chain, int step, int k) {
-    uint h = pcg_hash(uint(4 * step + k));
-    h = pcg_hash(h + seed);
-    h = pcg_hash(h + chain);
+    uint h = pcg(uint(4 * step + k));
+    h = pcg(h + seed);
+    h = pcg(h + chain);
     return float(h >> 8u) * (1.0 / 16777216.0);
 }
 
