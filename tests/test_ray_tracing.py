@@ -174,7 +174,7 @@ def _break(root, name: str, old: str, new: str) -> ShaderLibrary:
 ])
 def test_checks_fail_when_the_barycentrics_are_swapped(ctx, broken_shaders, tmp_path, method, old, new):
     """b1 and b2 swapped: the hit test is symmetric, so ids and t stay right — only the barycentric check sees it."""
-    lib = _break(broken_shaders, "intersect.glsl", old, new)
+    lib = _break(broken_shaders, "triangle.glsl", old, new)
     suffix = "" if method == "watertight" else "_moller_trumbore"
     r = run_check(ctx, DEMO, CHECKS["barycentrics" + suffix], lib, artifacts=tmp_path / "art")
     assert not r.passed and not r.error and r.value > 0.3, r
@@ -184,7 +184,7 @@ def test_checks_fail_when_the_barycentrics_are_swapped(ctx, broken_shaders, tmp_
 
 
 def test_moller_trumbore_checks_fail_when_its_hit_test_is_loose(ctx, broken_shaders):
-    lib = _break(broken_shaders, "intersect.glsl", "b1 + b2 <= 1.0;", "b1 + b2 <= 1.02;")
+    lib = _break(broken_shaders, "triangle.glsl", "b1 + b2 <= 1.0;", "b1 + b2 <= 1.02;")
     r = run_check(ctx, DEMO, CHECKS["triangle_ids_moller_trumbore"], lib)
     assert not r.passed and not r.error, r
     assert run_check(ctx, DEMO, CHECKS["triangle_ids_grid"], lib).passed  # the watertight program is untouched
@@ -345,8 +345,9 @@ def test_gpu_shadow_rays_through_shared_edges_stay_blocked(ctx, shaders):
 
 
 def test_the_shaders_exact_tie_break_is_exact(ctx, broken_shaders):
-    """intersect.glsl settles an edge function whose two float products round to the same number with
-    integer arithmetic (GLSL 3.30 has no double): its sign must be that of the exact a b - c d."""
+    """triangle.glsl (included by intersect.glsl) settles an edge function whose two float products round
+    to the same number with integer arithmetic (GLSL 3.30 has no double): its sign must be that of the
+    exact a b - c d."""
     (broken_shaders / "ray_tracing/exact_probe.frag").write_text(
         '#version 330 core\n#include "intersect.glsl"\nuniform sampler2D u_in;\nout vec4 f_color;\n'
         "void main() {\n    vec4 q = texelFetch(u_in, ivec2(gl_FragCoord.xy), 0);\n"
@@ -385,11 +386,11 @@ def test_the_shaders_exact_tie_break_is_exact(ctx, broken_shaders):
 def test_edge_checks_fail_when_the_shader_leaks(ctx, broken_shaders):
     """Two ways to lose watertightness: always Möller–Trumbore, or a tie of the rounded products counted
     as outside (both neighbours then say "outside"): the edge checks see both."""
-    for old, new in (("bool inside = watertight(r, id, t, b1, b2);",
-                      "bool inside = moller_trumbore(r.o, r.d, id, t, b1, b2);"),
-                     ("return p > q ? 1 : p < q ? -1 : 0;", "return p > q ? 1 : -1;")):
-        lib = _break(broken_shaders, "intersect.glsl", old, new)
+    for name_, old, new in (("intersect.glsl", "bool inside = watertight(r, id, t, b1, b2);",
+                             "bool inside = moller_trumbore(r.o, r.d, id, t, b1, b2);"),
+                            ("triangle.glsl", "return p > q ? 1 : p < q ? -1 : 0;", "return p > q ? 1 : -1;")):
+        lib = _break(broken_shaders, name_, old, new)
         for name in ("edge_rays_watertight_no_leaks", "edge_rays_gpu_equals_cpu"):
             r = run_check(ctx, DEMO, CHECKS[name], lib)
             assert not r.passed and not r.error, (new, name, r)
-        broken_shaders.edit("ray_tracing/intersect.glsl", new, old)
+        broken_shaders.edit(f"ray_tracing/{name_}", new, old)

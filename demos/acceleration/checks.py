@@ -16,6 +16,7 @@ import numpy as np
 
 from demos.acceleration.reference import EDGE_EPS, KINDS, LABELS, OFFSET, T_MIN
 from demos.acceleration.scene import CAMERA, LIGHT, scene_structure, scene_triangles
+from demos.acceleration.shade import ray_basis, resolution_of, shade_rays, title_mask
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, ImageClose, ScalarAtMost
@@ -26,21 +27,18 @@ BOX_EPS = 2e-5
 SIZE = (96, 72)
 
 
-def check_camera(size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """The checks' camera (the demo's starting orbit camera): ``(view, projection)`` for ``size``."""
-    cam = OrbitCamera(**CAMERA)
+def check_camera(size: tuple[int, int], camera: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The checks' camera (the demo's starting orbit camera, or ``camera``'s items): ``(view, projection)``."""
+    cam = OrbitCamera(**(dict(camera) if camera else CAMERA))
     return cam.view(), cam.projection(size[0] / size[1])
 
 
-def resolution_of(values, kind: str) -> int | None:
-    return int(values.grid_res) if kind == "grid" else int(values.hybrid_res) if kind == "hybrid" else None
-
-
 @lru_cache(maxsize=16)
-def _walks(mesh: str, kind: str, res: int | None, size: tuple[int, int]) -> dict[str, np.ndarray]:
+def _walks(mesh: str, kind: str, res: int | None, size: tuple[int, int], camera: tuple | None = None
+           ) -> dict[str, np.ndarray]:
     s = scene_structure(mesh, kind, res)
     w, h = size
-    eye, d = generate_rays(*check_camera(size), size)
+    eye, d = generate_rays(*check_camera(size, camera), size)
     d = d.reshape(-1, 3)
     o = np.broadcast_to(eye, d.shape)
     p = s.walk(o, d)
@@ -74,11 +72,12 @@ def _walks(mesh: str, kind: str, res: int | None, size: tuple[int, int]) -> dict
     return out
 
 
-def cpu_walks(values, size: tuple[int, int], kind: str | None = None) -> dict[str, np.ndarray]:
+def cpu_walks(values, size: tuple[int, int], kind: str | None = None, camera: tuple | None = None
+              ) -> dict[str, np.ndarray]:
     """The CPU walk of the check camera's rays (cached): ``triangle, t, nodes, tests, fragile, label``
     (0 no hit, 1 lit, 2 shadowed), ``shadow_nodes, shadow_tests, shadow_fragile``, each ``(h, w)``."""
     kind = kind or values.structure
-    return _walks(values.mesh, kind, resolution_of(values, kind), tuple(size))
+    return _walks(values.mesh, kind, resolution_of(values, kind), tuple(size), camera)
 
 
 def expected_ids(run: CheckRun) -> dict[str, np.ndarray]:
@@ -110,6 +109,29 @@ def expected_gpu_brute_force(run: CheckRun) -> np.ndarray:
     return run.demo.gpu_ids(run, structure="brute_force")
 
 
+#: cameras the orbit gives a student that the starting one does not: rays with d_x > 0 (the octree's
+#: child order), and grazing rays that walk many grid cells before they meet the ground
+BEHIND = (("yaw", 215.0), ("pitch", 32.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))
+GRAZING = (("yaw", 35.0), ("pitch", 4.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))
+
+
+def gpu_counters_from(camera: tuple):
+    """GPU side: ``(nodes, tests)`` of every primary ray from ``camera`` (trace.frag's raw primary pass)."""
+    def actual(run: CheckRun) -> np.ndarray:
+        with run.demo.gl.offscreen(run.size, dtype="f4", depth=False) as target:
+            run.demo._trace(*check_camera(run.size, camera), target.rect, 3)  # u_show 3: raw primary
+            return np.rint(target.read(components=4)[..., 2:4]).astype(np.int64)
+    return actual
+
+
+def expected_counters_from(camera: tuple):
+    """CPU side of :func:`gpu_counters_from`, near-ties set aside."""
+    def expected(run: CheckRun) -> dict[str, np.ndarray]:
+        w = cpu_walks(run.values, run.size, camera=camera)
+        return {"image": np.stack([w["nodes"], w["tests"]], axis=-1), "ignore": w["fragile"]}
+    return expected
+
+
 def sah_ratio(run: CheckRun) -> np.ndarray:
     """SAH cost of the SAH BVH over that of the median BVH, ``(1,)``."""
     sah = scene_structure(run.values.mesh, "bvh_sah").sah_cost()
@@ -121,6 +143,46 @@ def tests_ratio(run: CheckRun) -> np.ndarray:
     """Mean triangle tests per primary ray with the SAH BVH (GPU counters) over brute force's ``n``, ``(1,)``."""
     tests = run.demo.gpu_counters(run)[..., 1].mean()
     return np.array([tests / len(scene_triangles(run.values.mesh))])
+
+
+OFFSET_VIEW = (9, 5)  # px: the checks' view sits this far inside a larger target, as the window's sub-view
+
+
+def displayed_frame(run: CheckRun) -> np.ndarray:
+    """The demo's own ``render`` (3D view at full resolution, no labels) into a view offset by
+    ``OFFSET_VIEW`` inside a larger target, as the window has it: ``(h, w, 3)`` uint8, top row first."""
+    from viewer.demo import Frame
+    from viewer.gl import Target, read_framebuffer, reset_state
+
+    w, h = run.size
+    ox, oy = OFFSET_VIEW
+    target = Target(run.ctx, (w + ox + 3, h + oy + 4))
+    try:
+        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=run.demo.new_camera(),
+                      labels=False, viewport=(ox, oy, w, h))
+        frame.use()
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        reset_state(run.ctx)
+        run.demo.render(frame)
+        return read_framebuffer(target.fbo, (ox, oy, w, h))
+    finally:
+        target.release()
+
+
+def expected_frame(run: CheckRun) -> dict[str, np.ndarray]:
+    """The CPU's picture of the 3D view (:func:`demos.acceleration.shade.shade_rays` for the ray through
+    every pixel centre, from the same float64 ray basis), the title layer and near-ties set aside."""
+    v, (w, h) = run.values, run.size
+    view, proj = check_camera((w, h))
+    x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, ((np.arange(h) + 0.5) / h * 2 - 1)[::-1])
+    d = np.stack([x, y, np.ones_like(x)], axis=-1).reshape(-1, 3) @ ray_basis(view, proj).T
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    r = shade_rays(v, np.broadcast_to(np.linalg.inv(view)[:3, 3], d.shape).copy(), d)
+    wk, sh = r["walk"], r["shadow"]
+    fragile = (wk.margin < EDGE_EPS) | (wk.box_margin < BOX_EPS)
+    if v.show == "shaded":
+        fragile |= r["hit"] & ((sh.margin < EDGE_EPS) | (sh.box_margin < BOX_EPS))
+    return {"image": r["colors"].reshape(h, w, 3), "ignore": fragile.reshape(h, w) | title_mask(v, (w, h))}
 
 
 def no_reference(run: CheckRun) -> np.ndarray:
@@ -150,9 +212,10 @@ def _checks_for(kind: str) -> tuple[Check, ...]:
               "so every pixel must agree: measured identical",
               params=p, size=SIZE, what="labels"),
         Check(f"{kind}_hit_distance", "gpu_t", expected_t, ImageClose(tol=1e-5, max_fraction=0.0),
-              f"{name}: t of every primary ray (scene units, 2 to 5 here): float32 rays and Möller–Trumbore "
-              "against float64 differ by at most 2.7e-6 (measured; ray directions from a float64 basis, not a "
-              "float32 (P V)^-1, which gave 1e-4); no pixel off the near-tie band may exceed 1e-5",
+              f"{name}: t of every primary ray (scene units, 2 to 5 here): float32 rays and the watertight "
+              "test against float64 differ by at most 1.3e-6 (measured; Möller–Trumbore gave 2.7e-6; ray "
+              "directions from a float64 basis, not a float32 (P V)^-1, which gave 1e-4); no pixel off the "
+              "near-tie band may exceed 1e-5",
               params=p, size=SIZE, what="depth"),
         Check(f"{kind}_shadows", "gpu_shadow_labels", expected_shadow, Agreement(1.0),
               f"{name}: Havran's invariant — a shadow ray from every hit towards the light is blocked on the GPU "
@@ -167,8 +230,32 @@ def _checks_for(kind: str) -> tuple[Check, ...]:
     )
 
 
+_FRAME = {"view": "3d", "render_scale": 1.0, **_RES}
+FRAME_SIZE = (160, 120)  # the title and the colour bar cover half of a 96×72 view
+
 CHECKS = (
     *(c for kind in KINDS for c in _checks_for(kind)),
+    Check("frame_shaded", displayed_frame, expected_frame, ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the window's 3D view in an offset sub-view (SAH BVH): every pixel c (0.15 + 0.85 V max(N·L, 0)) of "
+          "its primary hit with the shadow ray's V, or the sky, against the CPU's float64 walk; off near-ties "
+          "and the title, float32 vs float64 stays within 1/255 (measured); 0.1 % (19 px) left for other drivers",
+          params={**_FRAME, "show": "shaded"}, size=FRAME_SIZE),
+    Check("frame_nodes_heat", displayed_frame, expected_frame, ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the heat map of nodes visited per primary ray (white = 32), as the window shows it: the counters are "
+          "equal on both sides (bvh_sah_counters), so the heat must be too", params={**_FRAME, "show": "nodes"},
+          size=FRAME_SIZE),
+    Check("frame_tests_heat", displayed_frame, expected_frame, ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the heat map of triangle tests per primary ray through the uniform grid (white = 32), as the window "
+          "shows it", params={**_FRAME, "show": "tests", "structure": "grid"}, size=FRAME_SIZE),
+    Check("octree_counters_from_behind", gpu_counters_from(BEHIND), expected_counters_from(BEHIND), Agreement(1.0),
+          "the octree seen from behind (yaw 215°: rays with d_x > 0): its children must be pushed far to near by "
+          "the signs of d on every axis, so the nodes visited and tests per ray equal the CPU's on every pixel "
+          "off the near-tie band, as from the starting camera",
+          params={"structure": "octree", **_RES}, size=SIZE, what="labels"),
+    Check("grid_counters_grazing", gpu_counters_from(GRAZING), expected_counters_from(GRAZING), Agreement(1.0),
+          "a 48-cell grid seen at 4° above the ground: grazing rays walk many cells (up to the x + y + z bound of "
+          "the 3D-DDA) before they meet the ground, and every count must equal the CPU's off the near-tie band",
+          params={"structure": "grid", **_RES, "grid_res": 48}, size=SIZE, what="labels"),
     Check("sah_below_median", sah_ratio, no_reference, ScalarAtMost(0.9),
           "SAH cost of the SAH BVH (7.26) over that of the median BVH (15.89) on the airplane: measured 0.457; "
           "at most 0.9",

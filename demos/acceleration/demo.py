@@ -17,9 +17,10 @@ import numpy as np
 from demos.acceleration.checks import CHECKS, check_camera, resolution_of
 from demos.acceleration.gpu import tables
 from demos.acceleration.notes import NOTES, STORIES
-from demos.acceleration.overlay import DIM, TEXT, overlay_3d
+from demos.acceleration.overlay import overlay_3d
 from demos.acceleration.reference import KINDS, LABELS
 from demos.acceleration.scene import CAMERA, GROUND_CELLS, LIGHT, MESHES, scene_structure, scene_triangles
+from demos.acceleration.shade import ray_basis, title_3d
 from demos.acceleration.view2d import draw_2d
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
@@ -50,20 +51,6 @@ def cost_table(mesh: str, grid_res: int, hybrid_res: int) -> dict[str, str]:
         out[LABELS[kind]] = (f"{1e3 * s.build_seconds:.0f} | {s.memory_bytes() / 1024:.0f} | "
                              f"{h.nodes_visited.mean():.1f} | {h.primitive_tests.mean():.1f} | {s.sah_cost():.1f}")
     return out
-
-
-def ray_basis(view: np.ndarray, proj: np.ndarray) -> np.ndarray:
-    """``B (3, 3)`` with ``B (x, y, 1) = (P V)^{-1} (x, y, -1, 1) / w - eye`` (the unnormalised primary-ray
-    direction of NDC ``(x, y)``, as :func:`viewer.rays.generate_rays`), in float64."""
-    inv = np.linalg.inv(proj @ view)
-    eye = np.linalg.inv(view)[:3, 3]
-
-    def near(x: float, y: float) -> np.ndarray:
-        q = inv @ np.array([x, y, -1.0, 1.0])
-        return q[:3] / q[3] - eye
-
-    c = near(0.0, 0.0)
-    return np.stack([near(1.0, 0.0) - c, near(0.0, 1.0) - c, c], axis=1)
 
 
 class AccelerationDemo(Demo):
@@ -127,6 +114,7 @@ class AccelerationDemo(Demo):
         self._tex: dict[str, moderngl.Texture] = {}
         self._key: tuple | None = None
         self._overlay: tuple[tuple, moderngl.Texture] | None = None
+        self._image: np.ndarray | None = None
 
     def _texture(self, name: str, data: np.ndarray) -> moderngl.Texture:
         if name in self._tex:
@@ -186,13 +174,7 @@ class AccelerationDemo(Demo):
         rect = self.scaled.begin(frame, v.render_scale)
         self._trace(view, proj, rect, _SHOW_CODE[v.show])
         self.scaled.end(frame)
-        name = LABELS[v.structure]
-        title = [(f"3D: {v.mesh}, {len(scene_triangles(v.mesh))} triangles, {name}, GPU", TEXT)]
-        bar = None
-        if v.show != "shaded":
-            what = "nodes visited" if v.show == "nodes" else "triangle tests"
-            title.append((f"heat map: {what} per primary ray (0 … {v.heat_max})", DIM))
-            bar = (what, float(v.heat_max))
+        title, bar = title_3d(v)
         key = ("3d", w, h, tuple(map(str, title)), bar)
         self._blit(frame, key, lambda: overlay_3d((w, h), title, bar))
 
@@ -205,6 +187,7 @@ class AccelerationDemo(Demo):
             tex = self.gl.texture((w, h), 4, np.ascontiguousarray(img[::-1]).tobytes())
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._overlay = (key, tex)
+            self._image = img  # the 2D picture or the 3D view's title layer (RGBA, top row first), for explain
         frame.use()
         self.ctx.enable(moderngl.BLEND)
         self.ctx.disable(moderngl.DEPTH_TEST)
@@ -212,6 +195,14 @@ class AccelerationDemo(Demo):
         self.blit.set(u_image=0)
         self.blit_vao.render(moderngl.TRIANGLES)
         self.ctx.disable(moderngl.BLEND)
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """3D: the primary ray's walk through the structure, its hit, the shadow ray and the shading (or the
+        counter's heat); 2D: where the pixel lies in the structure (:mod:`demos.acceleration.explain`)."""
+        from demos.acceleration.explain import explain_pixel
+
+        img = self._image if self._overlay is not None and self._overlay[0][0] == self.values.view else None
+        return explain_pixel(self.values, pixel, size, camera, overlay=img, picture_2d=img)
 
     # --- input and live numbers ----------------------------------------------------------------
     def _unit(self, x: float, y: float, size: tuple[int, int]) -> tuple[float, float] | None:

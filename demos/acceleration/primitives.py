@@ -2,18 +2,21 @@
 
 Every structure sees a primitive only through :func:`bounds` (its axis-aligned box and centroid)
 and through one ray test, so the builders and the traversal are the same code in 2D (segments,
-the lecture's figures) and 3D (triangles of a mesh). The triangle test is
-:data:`TRIANGLE_TEST` — swapping in a watertight test is that one line.
+the lecture's figures) and 3D (triangles of a mesh). The triangle test is :data:`TRIANGLE_TEST`:
+the watertight test of Woop, Benthin and Wald (as the shader, which includes the ray-tracing demo's
+GLSL of it), so a ray through an edge two triangles share never slips between them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from viewer.rays import moller_trumbore
+from viewer.rays import moller_trumbore, watertight
 
 #: the ray–triangle test every 3D structure uses: ``f(o, d, p0, p1, p2) -> (t, b1, b2, det)``
-TRIANGLE_TEST = moller_trumbore
+TRIANGLE_TEST = watertight
+#: rays passing this close to a triangle's edge (barycentric) are decided by the watertight test itself
+WATERTIGHT_BAND = 1e-6
 #: a direction component below this is "parallel" to that axis (the shader uses the same number)
 PARALLEL = 1e-12
 #: "infinity" of the slab test and the traversal (the shader uses the same number)
@@ -54,11 +57,24 @@ def triangle_test(tri: np.ndarray, o: np.ndarray, d: np.ndarray, ids: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rays ``o + t d`` (``(m, 3)``) against triangles ``tri[ids]``: ``t (m,)``, ``inside (m,)`` bool
     (``b1 ≥ 0, b2 ≥ 0, b1 + b2 ≤ 1``, edges included) and ``margin (m,)`` = ``|min(b1, b2, 1 - b1 - b2)|``
-    (how close the ray passes to an edge, where float32 may decide differently; ``inf`` if parallel)."""
-    t, b1, b2, _ = TRIANGLE_TEST(o, d, tri[ids, 0], tri[ids, 1], tri[ids, 2])
+    of Möller–Trumbore's barycentrics, which exist for misses too (how close the ray passes to an edge,
+    where float32 may decide differently; ``inf`` if parallel).
+
+    The verdict is the watertight test's (:data:`TRIANGLE_TEST`): it decides every pair whose ray passes
+    within :data:`WATERTIGHT_BAND` of an edge; farther from the edges float64 Möller–Trumbore cannot
+    disagree with it, and costs a third as much, so it answers those (``t`` equal to rounding)."""
+    p0, p1, p2 = tri[ids, 0], tri[ids, 1], tri[ids, 2]
+    t, b1, b2, _ = moller_trumbore(o, d, p0, p1, p2)
     with np.errstate(invalid="ignore"):
         inside = (b1 >= 0) & (b2 >= 0) & (b1 + b2 <= 1)
         margin = np.abs(np.minimum(np.minimum(b1, b2), 1.0 - b1 - b2))
+        near = ~(margin >= WATERTIGHT_BAND)  # nan (parallel) too
+    if near.any():
+        tw, w1, w2, _ = TRIANGLE_TEST(o[near], d[near], p0[near], p1[near], p2[near])
+        with np.errstate(invalid="ignore"):
+            inside[near] = (w1 >= 0) & (w2 >= 0) & (w1 + w2 <= 1)
+        t = t.copy()
+        t[near] = tw
     return t, inside, np.where(np.isfinite(margin), margin, np.inf)
 
 

@@ -16,18 +16,25 @@ import numpy as np
 
 from demos.ray_tracing.grid import build_grid, grid_nearest_hit
 from demos.ray_tracing.reference import EDGE_EPS, Material, edge_ray_labels, primary_hits, trace
-from demos.ray_tracing.scene import CAMERA, build_scene, scene_topology
+from demos.ray_tracing.scene import CAMERA, GROUND_CELLS, GROUND_HALF, build_scene, scene_topology
+from demos.ray_tracing.views import offset_frame, view_colors
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, ImageClose, ScalarAtLeast, ScalarAtMost
 from viewer.params import Values
-from viewer.rays import generate_rays
+from viewer.rays import generate_rays, nearest_hit
 
 
-def check_camera(size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """The checks' camera (the demo's starting orbit camera): ``(view, projection)`` for ``size``."""
-    cam = OrbitCamera(**CAMERA)
+def check_camera(size: tuple[int, int], camera: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The checks' camera (the demo's starting orbit camera, or ``camera``'s items): ``(view, projection)``."""
+    cam = OrbitCamera(**(dict(camera) if camera else CAMERA))
     return cam.view(), cam.projection(size[0] / size[1])
+
+
+#: a camera 0.7 from the ball's surface: primary rays must take hits from t = 0 on
+CLOSE_UP = (("yaw", 35.0), ("pitch", 20.0), ("distance", 1.2), ("target", (0.1, 0.5, -0.6)))
+#: straight from above: the whole ground, triangle 0 (behind the back mirror from the start) included
+ABOVE = (("yaw", 35.0), ("pitch", 80.0), ("distance", 11.0), ("target", (0.0, 0.0, 0.0)))
 
 
 def material_of(values: Values) -> Material:
@@ -35,32 +42,33 @@ def material_of(values: Values) -> Material:
 
 
 @lru_cache(maxsize=4)
-def _primary(size: tuple[int, int], method: str) -> dict[str, np.ndarray]:
-    out = primary_hits(build_scene(), *check_camera(size), size, method)
+def _primary(size: tuple[int, int], method: str, camera: tuple | None = None) -> dict[str, np.ndarray]:
+    out = primary_hits(build_scene(), *check_camera(size, camera), size, method)
     for a in out.values():
         a.setflags(write=False)
     return out
 
 
-def cpu_primary(size: tuple[int, int], method: str = "watertight") -> dict[str, np.ndarray]:
+def cpu_primary(size: tuple[int, int], method: str = "watertight", camera: tuple | None = None
+                ) -> dict[str, np.ndarray]:
     """The primary hits of the check camera (cached): ``t, triangle, b1, b2, margin, hit`` ``(h, w)``."""
-    return _primary(tuple(size), method)
+    return _primary(tuple(size), method, camera)
 
 
 @lru_cache(maxsize=4)
-def _traced(key: tuple[Any, ...], size: tuple[int, int]) -> dict[str, np.ndarray]:
+def _traced(key: tuple[Any, ...], size: tuple[int, int], camera: tuple | None = None) -> dict[str, np.ndarray]:
     light, bounces, shadows, mat, method = key
-    out = trace(build_scene(), *check_camera(size), size, light, bounces, shadows, mat, method)
+    out = trace(build_scene(), *check_camera(size, camera), size, light, bounces, shadows, mat, method)
     for a in out.values():
         a.setflags(write=False)
     return out
 
 
-def cpu_traced(values: Values, size: tuple[int, int]) -> dict[str, np.ndarray]:
+def cpu_traced(values: Values, size: tuple[int, int], camera: tuple | None = None) -> dict[str, np.ndarray]:
     """The CPU ray tracer's ``image (h, w, 3)`` and ``fragile (h, w)`` for the check camera (cached)."""
     key = (tuple(values.light_position), int(values.bounces), bool(values.shadows), material_of(values),
            str(values.intersection))
-    return _traced(key, tuple(size))
+    return _traced(key, tuple(size), camera)
 
 
 def expected_ids(run: CheckRun) -> dict[str, np.ndarray]:
@@ -92,6 +100,39 @@ def expected_shaded(run: CheckRun) -> dict[str, np.ndarray]:
     return {"image": img, "ignore": r["fragile"]}
 
 
+def displayed_from(camera: tuple):
+    """:func:`displayed_view` from ``camera``."""
+    def actual(run: CheckRun) -> np.ndarray:
+        return offset_frame(run, OrbitCamera(**dict(camera)), show_rays=False, render_scale=1.0)
+    return actual
+
+
+def expected_from(camera: tuple):
+    """:func:`expected_shaded` (shaded view) or the triangle-id colours from ``camera``."""
+    def expected(run: CheckRun) -> dict[str, np.ndarray]:
+        if run.values.show == "triangle_id":
+            p = cpu_primary(run.size, run.values.intersection, camera)
+            _, d = generate_rays(*check_camera(tuple(run.size), camera), tuple(run.size))
+            col = view_colors("triangle_id", build_scene(), d.reshape(-1, 3), p["t"].reshape(-1),
+                              p["triangle"].reshape(-1), np.zeros(3))
+            return {"image": col.reshape(run.size[1], run.size[0], 3), "ignore": p["margin"] < EDGE_EPS}
+        r = cpu_traced(run.values, run.size, camera)
+        return {"image": (np.clip(r["image"], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8), "ignore": r["fragile"]}
+    return expected
+
+
+def expected_edge_view_of_gpu_labels(run: CheckRun) -> dict[str, np.ndarray]:
+    """The edge view's colours of the GPU's own leak labels (Möller–Trumbore's leaks come from float32
+    rounding, which the float64 CPU cannot predict): what the window must show for them."""
+    v, size = run.values, tuple(run.size)
+    p = cpu_primary(size, v.intersection)
+    eye, d = generate_rays(*check_camera(size), size)
+    labels = run.demo.gpu_edge_labels(run).reshape(-1)
+    col = view_colors("edge_rays", build_scene(), d.reshape(-1, 3), p["t"].reshape(-1), p["triangle"].reshape(-1),
+                      eye, None, labels)
+    return {"image": col.reshape(size[1], size[0], 3), "ignore": p["margin"] < EDGE_EPS}
+
+
 def expected_grid_tests(run: CheckRun) -> np.ndarray:
     """How many triangle tests each primary ray needs walking the grid (3D-DDA in float64), ``(h, w)`` int."""
     size = tuple(run.size)
@@ -119,6 +160,68 @@ def expected_edge_labels(run: CheckRun) -> dict[str, np.ndarray]:
     labels = edge_ray_labels(build_scene(), scene_topology(), *check_camera(size), size, p,
                              run.values.intersection)
     return {"image": labels, "ignore": p["margin"] < EDGE_EPS}
+
+
+def displayed_view(run: CheckRun) -> np.ndarray:
+    """The window's frame of the current ``show`` in an offset view, at full resolution and without the
+    probe's rays (:func:`demos.ray_tracing.views.offset_frame`), ``(h, w, 3)`` uint8."""
+    return offset_frame(run, show_rays=False, render_scale=1.0)
+
+
+def expected_view(run: CheckRun) -> dict[str, np.ndarray]:
+    """The CPU's colours of the same view (:func:`demos.ray_tracing.views.view_colors`) from its float64
+    primary hits (the grid walk's tests for the tests view, :func:`expected_edge_labels` for the edge
+    view), edge band ignored as for the ids."""
+    v, size = run.values, tuple(run.size)
+    p = cpu_primary(size, v.intersection)
+    eye, d = generate_rays(*check_camera(size), size)
+    tests = labels = None
+    if v.show == "triangle_tests":
+        tests = expected_grid_tests(run) if v.use_grid else np.full(size[::-1], build_scene().count)
+    if v.show == "edge_rays":
+        labels = expected_edge_labels(run)["image"]
+    col = view_colors(v.show, build_scene(), d.reshape(-1, 3), p["t"].reshape(-1), p["triangle"].reshape(-1), eye,
+                      None if tests is None else tests.reshape(-1), None if labels is None else labels.reshape(-1))
+    return {"image": col.reshape(size[1], size[0], 3), "ignore": p["margin"] < EDGE_EPS}
+
+
+@lru_cache(maxsize=1)
+def exact_edge_rays() -> tuple[np.ndarray, np.ndarray]:
+    """Rays straight down from y = 5 onto every vertex, edge midpoint and cell centre of the ground's
+    unit cells that no object covers (all in float32 exactly: every edge function is an exact product of
+    small integers and halves), and onto points beside the grid's box (outside its x or z slab):
+    ``(origins, directions)``."""
+    k = np.arange(2 * GROUND_CELLS + 1) * (GROUND_HALF / GROUND_CELLS) - GROUND_HALF
+    x, z = np.meshgrid(np.append(k, [3.5, -3.25]), np.append(k, [3.5]))
+    o = np.stack([x.ravel(), np.full(x.size, 5.0), z.ravel()], axis=1)
+    d = np.tile([0.0, -1.0, 0.0], (len(o), 1))
+    scene = build_scene()
+    h = nearest_hit(o, d, scene.corners, 0.0)
+    keep = h.triangle < scene.object_ranges[0][1]  # the ground, or nothing
+    return o[keep], d[keep]
+
+
+def gpu_exact_edge_hits(run: CheckRun) -> np.ndarray:
+    """The shader's ``nearest_hit`` (grid as set) of :func:`exact_edge_rays`: ``(n, 3)`` int64 rows
+    (triangle, round(1000 t), triangle tests)."""
+    o, d = exact_edge_rays()
+    r = run.demo.cast(o, d)
+    return np.stack([r["triangle"], np.rint(1000 * r["t"]), r["tests"]], axis=1).astype(np.int64)
+
+
+def expected_exact_edge_hits(run: CheckRun) -> np.ndarray:
+    """The same rays in float64 (linear search; the grid walk for the tests): a ray through a shared edge
+    or vertex hits every triangle there at the same t = 5, and the lowest index wins; the rays beside the
+    grid's box make no test at all."""
+    o, d = exact_edge_rays()
+    scene = build_scene()
+    h = nearest_hit(o, d, scene.corners, 0.0, method=run.values.intersection)
+    if run.values.use_grid:
+        _, _, tests, _ = grid_nearest_hit(build_grid(scene.corners, int(run.values.grid_res)), scene.corners, o, d,
+                                          0.0, method=run.values.intersection)
+    else:
+        tests = np.full(len(o), scene.count)
+    return np.stack([h.triangle, np.rint(1000 * np.where(h.hit, h.t, -1.0)), tests], axis=1).astype(np.int64)
 
 
 def no_reference(run: CheckRun) -> np.ndarray:
@@ -163,16 +266,67 @@ CHECKS = (
           "as barycentrics with Möller–Trumbore's b1 = (s1·s)/det, b2 = (s2·d)/det: measured at most 8.1e-4; "
           "swapping them puts 55 % of pixels over",
           params={"use_grid": True, "intersection": "moller_trumbore"}, size=SIZE, what="buffer"),
-    Check("shaded_shadows_1_bounce", "render_shaded", expected_shaded, ImageClose(tol=2 / 255, max_fraction=0.001),
+    Check("shaded_shadows_1_bounce", displayed_view, expected_shaded, ImageClose(tol=2 / 255, max_fraction=0.001),
           "ambient + Lambert + Phong with shadow rays and one mirror bounce in 8 bits, every ray watertight: off "
           "the 16 pixels whose primary, shadow or reflected ray passes within 1e-4 of an edge, measured max error "
           "1/255 (rounding, 4 pixels) and 0 pixels over 2/255; 0.1 % (19 px) is left for other drivers; "
           "R = (N·L)N - L instead of 2(N·L)N - L moves highlights on 0.38 % and fails it",
           params={"bounces": 1, "shadows": True, "show": "shaded"}, size=SIZE),
-    Check("shaded_3_bounces", "render_shaded", expected_shaded, ImageClose(tol=2 / 255, max_fraction=0.001),
+    Check("shaded_3_bounces", displayed_view, expected_shaded, ImageClose(tol=2 / 255, max_fraction=0.001),
           "as shaded_shadows_1_bounce with rays bouncing up to three times between the two mirrors: measured "
           "max error 1/255 off the edge band (5 pixels); r = d + 2(d·n)n puts 13.5 % of pixels over",
           params={"bounces": 3, "shadows": True, "show": "shaded"}, size=SIZE),
+    Check("view_triangle_id", displayed_view, expected_view, ImageClose(tol=0.5 / 255, max_fraction=0.001),
+          "the triangle_id view as the window draws it (offset view): each pixel the label colour "
+          "(floor(rgb/2) + 96)/255 of the CPU's nearest triangle, exact in 8 bits, or the background; "
+          "measured identical off the edge band; 0.1 % (19 px) is left for other drivers",
+          params={"show": "triangle_id"}, size=SIZE),
+    Check("view_normals", displayed_view, expected_view, ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the normals view, 0.5 + 0.5 N of the facing normal: float32 normals round within 1/255 (measured); "
+          "0.1 % left for other drivers", params={"show": "normals"}, size=SIZE),
+    Check("view_depth", displayed_view, expected_view, ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the depth view, grey 0.1 + 0.9 (1 - (t - near)/(far - near)): t within 2e-4 of float64 moves the grey "
+          "by < 1/255; 0.1 % left for other drivers", params={"show": "depth"}, size=SIZE),
+    Check("view_triangle_tests", displayed_view, expected_view, ImageClose(tol=2 / 255, max_fraction=0.002),
+          "the cost view with the 8-cell grid: heat(log(1 + tests)/log(1 + 188)) dimmed by the surface's "
+          "relief, tests from the float64 3D-DDA: measured 0 pixels over; 0.2 % (38 px) is left for rays that "
+          "pass within rounding of a cell's edge on other drivers — a walk that runs past the grid's last "
+          "cell changes 0.47 %", params={"show": "triangle_tests", "use_grid": True}, size=SIZE),
+    Check("view_edge_rays", displayed_view, expected_view, ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the edge view with the watertight test: clay 0.3 + 0.6 |N·L| at full brightness where the aimed ray "
+          "stopped at its point, 0.6 of it where not aimed (no leak colours: none leaks); labels identical "
+          "to the CPU's off the edge band (edge_rays_gpu_equals_cpu), colours within 1/255",
+          params={"show": "edge_rays", "intersection": "watertight"}, size=SIZE),
+    Check("view_edge_rays_leaks", displayed_view, expected_edge_view_of_gpu_labels,
+          ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the edge view with Möller–Trumbore as the window draws it: the rays that leak are magenta (through to "
+          "the far side) or cyan (to nothing) by the GPU's own labels, the rest clay; measured within 1/255",
+          params={"show": "edge_rays", "intersection": "moller_trumbore"}, size=SIZE),
+    Check("shaded_close_up", displayed_from(CLOSE_UP), expected_from(CLOSE_UP),
+          ImageClose(tol=2 / 255, max_fraction=0.001),
+          "the shaded view from a camera 0.7 from the ball (a student who zooms in): primary rays take every hit "
+          "from t = 0 on, as the CPU's; off the edge band within 1/255 (measured)",
+          params={"bounces": 1, "shadows": True, "show": "shaded"}, size=SIZE),
+    Check("shaded_from_above", displayed_from(ABOVE), expected_from(ABOVE),
+          ImageClose(tol=2 / 255, max_fraction=0.0005),
+          "the shaded view from above (pitch 80°): every ground triangle, with its shadows and both mirrors' tops; "
+          "off the edge band within 1/255 (measured); 0.05 % (10 px) left for other drivers — triangle 0 "
+          "(31 px here) shown as background must fail it",
+          params={"bounces": 1, "shadows": True, "show": "shaded"}, size=SIZE),
+    Check("view_triangle_id_from_above", displayed_from(ABOVE), expected_from(ABOVE),
+          ImageClose(tol=0.5 / 255, max_fraction=0.0005),
+          "the triangle_id view from above: every triangle's exact label colour, triangle 0 (id 0, a corner of the "
+          "ground the starting camera cannot see; 31 px) included; 0.05 % (10 px) left for other drivers",
+          params={"show": "triangle_id"}, size=SIZE),
+    Check("exact_edge_hits_watertight", gpu_exact_edge_hits, expected_exact_edge_hits, Agreement(1.0),
+          "rays straight down through the ground's shared vertices and edges, exact in float32: the watertight "
+          "test hits every triangle there at t = 5 exactly and the lowest index wins, as in float64; the rays "
+          "beside the grid's box make 0 tests. Exact arithmetic: every row must match",
+          params={"intersection": "watertight"}, size=(64, 64), what="labels"),
+    Check("exact_edge_hits_moller_trumbore", gpu_exact_edge_hits, expected_exact_edge_hits, Agreement(1.0),
+          "as exact_edge_hits_watertight with Möller–Trumbore: with exact products b1, b2 are exactly 0 on the "
+          "edges and both neighbours are hit (b >= 0 counts the edge), lowest index first; every row must match",
+          params={"intersection": "moller_trumbore"}, size=(64, 64), what="labels"),
     Check("triangle_tests_grid", "gpu_triangle_tests", expected_grid_tests, Agreement(0.99),
           "the shader's 3D-DDA visits the same cells as the float64 walk, so each primary ray makes the same "
           "number of triangle tests: measured 100 %; float32 may step into a different neighbour where a "

@@ -25,6 +25,7 @@ from demos.ray_tracing.grid import Grid, build_grid
 from demos.ray_tracing.notes import NOTES, STORIES
 from demos.ray_tracing.reference import pixel_ray, ray_path
 from demos.ray_tracing.scene import CAMERA, Scene, build_scene, scene_topology, triangle_table
+from demos.ray_tracing.views import depth_range
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Dots, ScaledPass, ThickLines
@@ -172,11 +173,7 @@ class RayTracingDemo(Demo):
             tex.use(location=3 + k)
         if triangles is not None:
             use_grid = False
-        lo, hi = self.scene.bounds
         eye = np.linalg.inv(view)[:3, 3]
-        corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-        dist = np.linalg.norm(corners - eye, axis=1)
-        near = max(float(dist.min()) * 0.6, 0.0)
         prog, vao = self._program(method or v.intersection, show in (EDGE_RAYS, RAW_RAYS))
         prog.set(
             u_triangles=0, u_cells=1, u_cell_items=2, u_triangle_count=count,
@@ -187,7 +184,7 @@ class RayTracingDemo(Demo):
             u_viewport=tuple(float(x) for x in rect), u_show=int(show), u_bounces=int(v.bounces),
             u_shadows=int(bool(v.shadows)), u_light=np.asarray(v.light_position, dtype=np.float64),
             u_ambient=float(v.ambient), u_specular=float(v.specular), u_shininess=float(v.shininess),
-            u_reflectance=float(v.mirror_reflectance), u_depth_range=(near, float(dist.max())),
+            u_reflectance=float(v.mirror_reflectance), u_depth_range=depth_range(self.scene, eye),
             u_tests_scale=float(self.scene.count))
         self.ctx.viewport = rect
         self.ctx.disable(moderngl.DEPTH_TEST)
@@ -282,6 +279,13 @@ class RayTracingDemo(Demo):
             self._edge_stats |= {"_key": (key, self.values.intersection), "leaks": int((labels >= 2).sum())}
         return self._edge_rays
 
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The primary ray, its nearest hit (t, b1, b2, the grid's cells and tests), the shadow ray and what
+        blocked it, Phong's terms and each mirror bounce — blended as the upscaled view shows ``pixel``."""
+        from demos.ray_tracing.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera)
+
     # --- input and live numbers ----------------------------------------------------------------
     def mouse_press(self, x: float, y: float, button: int, size: tuple[int, int]) -> Updates | None:
         """Right click: probe that pixel (its rays are drawn); left and middle stay with the camera."""
@@ -330,7 +334,8 @@ class RayTracingDemo(Demo):
         """Trace ``n`` given rays (``(n, 3)`` or ``(3,)`` origins) on the GPU through the shader's own
         ``nearest_hit`` — the scene's triangles (grid as set), or ``corners (m, 3, 3)`` by linear search:
         ``t (n,)`` float64 (-1 on a miss), ``triangle (n,)`` int64 (-1), ``label (n,)`` int64 (the leak
-        label of rays aimed at ``distance``; 0 without). ``t_max``: per ray (0 or ``None``: unbounded)."""
+        label of rays aimed at ``distance``; 0 without), ``tests (n,)`` int64 (triangle tests made).
+        ``t_max``: per ray (0 or ``None``: unbounded)."""
         d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
         n = len(d)
         w = min(n, TABLE_WIDTH)
@@ -359,7 +364,7 @@ class RayTracingDemo(Demo):
             for tex in (*rays, *(table[:1] if table else ())):
                 self.gl.release(tex)
         return {"t": out[:, 0], "triangle": np.rint(out[:, 1]).astype(np.int64),
-                "label": np.rint(out[:, 2]).astype(np.int64)}
+                "label": np.rint(out[:, 2]).astype(np.int64), "tests": np.rint(out[:, 3]).astype(np.int64)}
 
     def gpu_edge_labels(self, run: CheckRun) -> np.ndarray:
         """The edge view's leak labels (0 not aimed, 1 stopped at its point, 2 through to something behind,
@@ -374,15 +379,6 @@ class RayTracingDemo(Demo):
     def gpu_edge_leaks(self, run: CheckRun) -> np.ndarray:
         """How many of the edge view's aimed rays leak (labels 2 and 3), ``(1,)``."""
         return np.array([float((self.gpu_edge_labels(run) >= 2).sum())])
-
-    def render_shaded(self, run: CheckRun) -> np.ndarray:
-        """The normal frame without the probe's overlay, ``(h, w, 3)`` uint8."""
-        saved = self.values
-        self.values = saved.with_(show_rays=False, render_scale=1.0)  # checks compare every pixel
-        try:
-            return run.render()
-        finally:
-            self.values = saved
 
     def grid_cost_ratio(self, run: CheckRun) -> np.ndarray:
         """Mean triangle tests per primary ray with the grid over those of the linear search, ``(1,)``."""

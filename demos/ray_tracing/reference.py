@@ -47,6 +47,7 @@ __all__ = [
     "primary_hits",
     "ray_path",
     "trace",
+    "trace_rays",
 ]
 
 #: secondary rays start this far off the surface along the facing normal (scene units)
@@ -110,9 +111,17 @@ def trace(scene: Scene, view: np.ndarray, proj: np.ndarray, size: tuple[int, int
     ray–triangle test of every ray (:data:`viewer.rays.METHODS`)."""
     w, h = size
     eye, dirs = generate_rays(view, proj, size)
-    d = dirs.reshape(-1, 3).copy()
+    d = dirs.reshape(-1, 3)
+    color, fragile = trace_rays(scene, np.broadcast_to(eye, d.shape), d, light, bounces, shadows, mat, method)
+    return {"image": color.reshape(h, w, 3), "fragile": fragile.reshape(h, w)}
+
+
+def trace_rays(scene: Scene, origins: np.ndarray, directions: np.ndarray, light: Sequence[float], bounces: int,
+               shadows: bool, mat: Material, method: str = "watertight") -> tuple[np.ndarray, np.ndarray]:
+    """:func:`trace` for given primary rays ``(n, 3)``: ``color (n, 3)`` in [0, 1] and ``fragile (n,)``."""
+    d = np.array(directions, dtype=np.float64).reshape(-1, 3)
     n_px = len(d)
-    o = np.broadcast_to(eye, d.shape).copy()
+    o = np.array(np.broadcast_to(origins, d.shape), dtype=np.float64)
     lpos = np.asarray(light, dtype=np.float64)
     normals = scene.normals()
     color = np.zeros((n_px, 3))
@@ -151,7 +160,7 @@ def trace(scene: Scene, view: np.ndarray, proj: np.ndarray, size: tuple[int, int
         d[nxt] = reflect(d[nxt], nrm[bounce])
         o[nxt] = p_off[bounce]
         alive = nxt
-    return {"image": np.clip(color, 0.0, 1.0).reshape(h, w, 3), "fragile": fragile.reshape(h, w)}
+    return np.clip(color, 0.0, 1.0), fragile
 
 
 def pixel_ray(view: np.ndarray, proj: np.ndarray, size: tuple[int, int], pixel: tuple[int, int]

@@ -18,6 +18,7 @@ import moderngl
 import numpy as np
 
 from demos.shadow_mapping.checks import CHECKS, PETER_PANNING_BIAS, check_camera
+from demos.shadow_mapping.frame import BACKGROUND, BORDER, PANEL, depth_range, frustum_segments, inset_rects, inset_side
 from demos.shadow_mapping.light import SPOT_LIGHT, Light, light_of
 from demos.shadow_mapping.scene import CAMERA, Scene, build_scene
 from viewer.check_run import CheckRun
@@ -29,9 +30,7 @@ from viewer.params import Bool, Choice, Float, Int, ParamError, Schema, Values, 
 MIN_LABELLED_HEIGHT = 200  # px: views shorter than this get no labels
 MAP_SIZES = ("64", "128", "256", "512", "1024", "2048")
 
-_NDC_CORNERS = np.array([[x, y, z] for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)], dtype=np.float64)
 MAP_TITLE = "shadow map, light's view"
-NO_SURFACE = (0.10, 0.13, 0.25)  # inset.frag's colour where the map holds the far plane
 Rect = tuple[int, int, int, int]
 
 
@@ -41,7 +40,6 @@ def sized(rect: Rect, h: int) -> Rect:
     return (rect[0], rect[1] + rect[3] - h, rect[2], h)
 
 
-_BOX_EDGES = [(0, 1), (2, 3), (0, 2), (1, 3), (4, 5), (6, 7), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)]
 
 
 class ShadowMappingDemo(Demo):
@@ -194,6 +192,7 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
         self.map_texture: moderngl.Texture | None = None
         self.map_fbo: moderngl.Framebuffer | None = None
         self._map_res = 0
+        self._inset: tuple[tuple[int, int], Rect, Rect] | None = None  # the last frame's inset (_draw_inset)
 
     def _ensure_map(self, res: int) -> None:
         """(Re)create the depth texture and its framebuffer when the resolution changes."""
@@ -235,7 +234,8 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
         self.render_depth_map()
         frame.use()
         rect = (x0, y0, w, h)
-        frame.clear(rect, (0.11, 0.12, 0.15))
+        frame.clear(rect, BACKGROUND)
+        self._inset = None
         ctx.enable(moderngl.DEPTH_TEST)
         view_proj = frame.camera.projection(w / max(h, 1)) @ frame.camera.view()
         self.map_texture.use(location=0)
@@ -248,7 +248,7 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
         # a thumbnail (the goldens' 192×108) shows the bare picture: words at a readable size would cover it
         self.labels.enabled = self.labels.enabled and frame.rect[3] >= MIN_LABELLED_HEIGHT
         self._light_label(rect, view_proj, light)
-        side = int(min(0.4 * h, 0.3 * w))
+        side = inset_side(w, h)
         title_rect = rect
         if self.values.show_map and side >= 16:
             panel = self._draw_inset(frame, rect, side, light)
@@ -275,8 +275,8 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
         of the depth it shows (grey from the nearest to the farthest scene point); returns the
         panel's rect."""
         ctx, labels = self.ctx, self.labels
-        x0, y0, w, h = rect
-        lo, hi = self._depth_range(light)
+        h = rect[3]
+        lo, hi = depth_range(light)
         res = int(self.values.map_size)
         subtitle = f"{res}×{res} texels"
         title_px, sub_px = labels.px(rect, 1.15), labels.px(rect, 0.85)
@@ -285,12 +285,14 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
         scale = text_px(h) / text_px(side + 8)
         tick_w = max(labels.size(tick_text(v), sub_px)[0] for v in (lo, hi))
         bar_w = (labels.size("0", sub_px)[1] + sub_px + tick_w + 16) if labels.enabled else 0
-        pw = max(side + 8 + bar_w, labels.size(MAP_TITLE, title_px)[0] + 8 if labels.enabled else 0)
-        panel = (x0 + w - pw - 8, y0 + h - band - side - 16, pw, band + side + 8)
-        frame.clear(panel, (0.06, 0.06, 0.08))
-        border = (panel[0], panel[1], side + 8, side + 8)
-        frame.clear(border, (0.95, 0.85, 0.25))
-        ctx.viewport = (border[0] + 4, border[1] + 4, side, side)
+        title_w = labels.size(MAP_TITLE, title_px)[0] + 8 if labels.enabled else 0
+        panel, border, map_vp = inset_rects(rect, side, band, bar_w, title_w)
+        pw = panel[2]
+        # for explain: the view's size and (panel, map) relative to the view's bottom-left corner
+        self._inset = ((rect[2], rect[3]), *((r[0] - rect[0], r[1] - rect[1], r[2], r[3]) for r in (panel, map_vp)))
+        frame.clear(panel, PANEL)
+        frame.clear(border, BORDER)
+        ctx.viewport = map_vp
         ctx.disable(moderngl.DEPTH_TEST)
         self.map_texture.use(location=0)  # labels drawn before bind their own textures to unit 0
         self.inset_prog.set_shared(**self._uniforms()).set(u_shadow_map=0, u_depth_range=(lo, hi))
@@ -310,10 +312,7 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
 
     def _draw_light(self, view_proj: np.ndarray, light: Light) -> None:
         """The light's frustum (box) as yellow lines: NDC corners through ``(P_L B_L)^{-1}``."""
-        view, proj = light.matrices()
-        corners = np.hstack([_NDC_CORNERS, np.ones((8, 1))]) @ np.linalg.inv(proj @ view).T
-        corners = corners[:, :3] / corners[:, 3:4]
-        segs = np.array([[corners[a], corners[b]] for a, b in _BOX_EDGES]).reshape(-1, 3)
+        segs = frustum_segments(light).reshape(-1, 3)
         colors = np.tile([1.0, 0.85, 0.2, 1.0], (len(segs), 1))
         colors[16:] = (1.0, 0.6, 0.15, 1.0)  # the edges along the light's axis
         vw, vh = self.ctx.viewport[2:]
@@ -322,13 +321,6 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
         self.thick.draw(view_proj, np.array([light.position, light.target]), (1.0, 0.95, 0.5, 0.9), 1.5 * scale,
                         (vw, vh), moderngl.LINES)
         self.dots.draw(view_proj, np.array([light.position]), (1.0, 1.0, 0.7, 1.0), 14.0 * scale)
-
-    def _depth_range(self, light: Light) -> tuple[float, float]:
-        """Light-space depth of the scene's nearest and farthest vertex, clamped to ``[near, far]``."""
-        view, _ = light.matrices()
-        z = -(self.scene.positions @ view[:3, :3].T + view[:3, 3])[:, 2]
-        lo, hi = float(np.clip(z.min(), light.near, light.far)), float(np.clip(z.max(), light.near, light.far))
-        return lo, max(hi, lo + 1e-3)
 
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
         """The light's matrices and the map's texel size (for the UI)."""
@@ -345,6 +337,13 @@ $(2k+1)^2$ neighbouring texels (`pcf = 1`: 3×3, `pcf = 2`: 5×5), which softens
             dist = float(np.linalg.norm(np.subtract(light.position, light.target)))
             texel = 2 * dist * np.tan(np.radians(light.fov) / 2) / res
         return {"light_view": view, "light_projection": proj, "texel_size_at_target": texel}
+
+    def explain(self, pixel: tuple[int, int], size: tuple[int, int], camera) -> object:
+        """The camera ray's point, its place in the light's map, the stored depth, the biased comparison
+        (each PCF tap), the exact shadow ray and Lambert's colour — or the inset's texel — for ``pixel``."""
+        from demos.shadow_mapping.explain import explain_pixel
+
+        return explain_pixel(self.values, pixel, size, camera, self._inset)
 
     # --- checks: the GPU side --------------------------------------------------------------------
     def shadow_mask(self, run: CheckRun) -> np.ndarray:

@@ -29,6 +29,7 @@ __all__ = [
     "TAN_CLAMP_COS",
     "acne_share",
     "encode_mask",
+    "ground_checker",
     "light_direction",
     "light_matrices",
     "light_space",
@@ -38,9 +39,11 @@ __all__ = [
     "ray_depth",
     "ray_triangle_intersect",
     "render_shadow_map",
+    "shade",
     "shadow_map_visibility",
     "shadow_rays",
     "slope_scaled_bias",
+    "spot_cone",
     "texel_secant",
     "texel_size",
 ]
@@ -266,3 +269,55 @@ def encode_mask(covered: np.ndarray, visibility: np.ndarray) -> np.ndarray:
     v = np.asarray(visibility, dtype=np.float64)
     out = np.where(np.asarray(covered, dtype=bool), 64.0 + np.round(191.0 * v), 0.0)
     return out.astype(np.uint8)[..., None]
+
+
+# --- 3. the picture: Lambert's diffuse term times the shadow test ------------------------------
+
+AMBIENT = 0.16  #: k_a i_a of scene.frag
+DIFFUSE = 0.95  #: i_d of scene.frag (k_d is the object's colour)
+DISPLAY_GAMMA = 1.15  #: scene.frag writes colour^(1/1.15)
+CHECKER_CELL = 0.5  #: side of the ground's checker cells (scene units)
+CHECKER_DARK = 0.9  #: albedo factor of the darker cells
+
+
+def spot_cone(kind: str, position: Sequence[float], target: Sequence[float], fov: float,
+              points: np.ndarray) -> np.ndarray:
+    """A spot light lights only its cone: ``smoothstep(cos(fov/2), cos(0.85 fov/2), c)`` with
+    ``c = normalize(p - position) · normalize(target - position)``, ``(n,)`` float64; 1 for the
+    directional light."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if kind == "directional":
+        return np.ones(len(p))
+    pos = np.asarray(position, dtype=np.float64)
+    axis = np.asarray(target, dtype=np.float64) - pos
+    axis = axis / np.linalg.norm(axis)
+    d = p - pos
+    c = (d @ axis) / np.maximum(np.linalg.norm(d, axis=1), 1e-300)
+    half = np.radians(fov) / 2.0
+    e0, e1 = np.cos(half), np.cos(0.85 * half)
+    x = np.clip((c - e0) / (e1 - e0), 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def ground_checker(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """The ground's soft checker (so shadows read on a projector): albedo factor ``(n,)`` float64,
+    1 off the ground (``N_y ≤ 0.99`` or ``|p_y| ≥ 10⁻³``); on it, cell ``⌊(x, z) / 0.5⌋`` is dark
+    (0.9) when the sum of its indices is odd."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    n = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
+    on = (n[:, 1] > 0.99) & (np.abs(p[:, 1]) < 1e-3)
+    cell = np.floor(p[:, [0, 2]] / CHECKER_CELL)
+    odd = np.mod(cell[:, 0] + cell[:, 1], 2.0) >= 1.0
+    return np.where(on & odd, CHECKER_DARK, 1.0)
+
+
+def shade(albedo: np.ndarray, n_dot_l: np.ndarray, visibility: np.ndarray, cone: np.ndarray) -> np.ndarray:
+    """The displayed colour, ``(n, 3)`` float64 in [0, 1]: the lecture's ambient and diffuse terms
+    ``I = k_a i_a + k_d max(N·L, 0) i_d`` with the shadow test's visibility ``V`` (and the spot's cone)
+    on the light's term: ``I = k_d (i_a + i_d max(N·L, 0) V cone)``, ``k_a = k_d`` the albedo,
+    ``i_a = 0.16``, ``i_d = 0.95``; shown as ``I^(1/1.15)`` (scene.frag's display curve), at most 1
+    as the 8-bit target stores it."""
+    a = np.asarray(albedo, dtype=np.float64).reshape(-1, 3)
+    light = AMBIENT + DIFFUSE * np.maximum(np.asarray(n_dot_l, dtype=np.float64), 0.0) \
+        * np.asarray(visibility, dtype=np.float64) * np.asarray(cone, dtype=np.float64)
+    return np.clip(np.clip(a * light.reshape(-1, 1), 0.0, None) ** (1.0 / DISPLAY_GAMMA), 0.0, 1.0)

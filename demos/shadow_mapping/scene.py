@@ -52,6 +52,18 @@ class Scene:
         """``(m, 3, 3)`` float64: the three corner positions of every triangle."""
         return self.positions[self.triangles]
 
+    def face_labels(self) -> np.ndarray:
+        """``(m,)`` int: one label per smooth object (sphere, torus) or flat face (each box side, the
+        ground), so that label changes are where the shading jumps (silhouettes and creases)."""
+        obj = np.zeros(len(self.triangles), dtype=np.int64)
+        for k, (first, count) in enumerate(self.object_ranges):
+            obj[first:first + count] = k
+        n = self.normals[self.triangles]  # (m, 3, 3)
+        flat = np.all(np.abs(n - n[:, :1]).max(axis=2) < 1e-9, axis=1)
+        key = np.where(flat[:, None], np.round(n[:, 0], 6), 9.0)
+        _, labels = np.unique(np.column_stack([obj, key]), axis=0, return_inverse=True)
+        return labels.reshape(-1)
+
     def vertex_data(self) -> np.ndarray:
         """Interleaved ``(n, 9)`` float32 rows (position, normal, colour) for the GPU."""
         return np.hstack([self.positions, self.normals, self.colors]).astype(np.float32)
@@ -135,6 +147,8 @@ def torus(major: float, minor: float, color: tuple[float, float, float], rings: 
 
 
 GROUND_HALF = 4.0
+#: the objects of :func:`build_scene`, in their order (``Scene.object_ranges``)
+OBJECT_NAMES = ("ground", "red box", "blue pillar", "yellow sphere", "green torus")
 
 
 def build_scene() -> Scene:

@@ -60,10 +60,10 @@ bool box_range(vec3 o, vec3 d, vec3 lo, vec3 hi, float t_lo, float t_hi, out flo
 }
 
 // nearest first; on a tie the lower index, whatever the order of the tests
-void test_triangle(vec3 o, vec3 d, int id, float t_lo, inout Hit h) {
+void test_triangle(Ray r, int id, float t_lo, inout Hit h) {
     h.tests += 1;
     float t;
-    if (triangle_hit(o, d, id, t) && t > t_lo && (t < h.t || (t == h.t && id < h.id))) {
+    if (triangle_hit(r, id, t) && t > t_lo && (t < h.t || (t == h.t && id < h.id))) {
         h.t = t;
         h.id = id;
     }
@@ -74,7 +74,9 @@ void test_triangle(vec3 o, vec3 d, int id, float t_lo, inout Hit h) {
 // leaves are never pushed.
 #define PUSH(child) { int c_ = (child); if (int(node_texel(c_, 1).w) != -1 && sp < STACK) { stack[sp] = c_; sp += 1; } }
 
-void walk_tree(vec3 o, vec3 d, int root, float t_lo, inout Hit h) {
+void walk_tree(Ray r, int root, float t_lo, inout Hit h) {
+    vec3 o = r.o;
+    vec3 d = r.d;
     int stack[STACK];
     int sp = 0;
     if (root >= 0) {
@@ -93,7 +95,7 @@ void walk_tree(vec3 o, vec3 d, int root, float t_lo, inout Hit h) {
         int code = int(b.w);
         if (code < 0) {
             for (int j = 0; j < -code - 1; ++j) {
-                test_triangle(o, d, item(first + j), t_lo, h);
+                test_triangle(r, item(first + j), t_lo, h);
             }
         } else if (code < ALL_AXES) {
             int near = d[code] < 0.0 ? 1 : 0;  // two children split on axis `code`, lower one first
@@ -114,6 +116,7 @@ void walk_tree(vec3 o, vec3 d, int root, float t_lo, inout Hit h) {
 // the compiler inlines it once.)
 Hit nearest_hit(vec3 o, vec3 d, float t_lo, float t_hi) {
     Hit h = Hit(t_hi, -1, 0, 0);
+    Ray ray = make_ray(o, d);  // the watertight test's permutation and shear, once per ray
     bool grid = u_mode != 0;
     vec3 lo = u_grid_lo;
     vec3 hi = u_grid_lo + vec3(u_grid_res) * u_cell_size;
@@ -148,9 +151,9 @@ Hit nearest_hit(vec3 o, vec3 d, float t_lo, float t_hi) {
             count = u_mode == 1 ? int(fc.y) : 0;
         }
         for (int j = 0; j < count; ++j) {
-            test_triangle(o, d, item(first + j), t_lo, h);
+            test_triangle(ray, item(first + j), t_lo, h);
         }
-        walk_tree(o, d, root, t_lo, h);
+        walk_tree(ray, root, t_lo, h);
         if (!grid) break;
         float t_exit = min(tmax.x, min(tmax.y, tmax.z));
         if (h.t <= t_exit || t_exit >= t1) break;

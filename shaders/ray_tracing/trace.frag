@@ -15,7 +15,7 @@ uniform vec3 u_eye;            // the focal point V^-1 (0, 0, 0, 1)
 uniform vec4 u_viewport;       // x, y, w, h of the view in window pixels
 uniform int u_show;            // 0 shaded, 1 normals, 2 depth, 3 triangle tests, 4 triangle id,
                                // 5 raw hit (t, id, b1, b2), 6 raw tests (count, 0, 0, 1),
-                               // 7 edge-aimed rays, 8 raw given rays (t, id, leak label, 0)
+                               // 7 edge-aimed rays, 8 raw given rays (t, id, leak label, tests)
 uniform int u_bounces;
 uniform int u_shadows;
 uniform vec3 u_light;
@@ -137,7 +137,7 @@ void main() {
                       : nearest_hit(o, d, 0.0, BIG, tests);
         int label = leak_label(h, rd.w);
         if (u_show == 8) {
-            f_color = vec4(h.id < 0 ? -1.0 : h.t, float(h.id), float(label), 0.0);
+            f_color = vec4(h.id < 0 ? -1.0 : h.t, float(h.id), float(label), float(tests));
         } else if (label >= 2) {
             f_color = vec4(label == 2 ? LEAK_FAR : LEAK_NONE, 1.0);
         } else {
