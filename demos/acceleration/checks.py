@@ -150,23 +150,11 @@ OFFSET_VIEW = (9, 5)  # px: the checks' view sits this far inside a larger targe
 
 def displayed_frame(run: CheckRun) -> np.ndarray:
     """The demo's own ``render`` (3D view at full resolution, no labels) into a view offset by
-    ``OFFSET_VIEW`` inside a larger target, as the window has it: ``(h, w, 3)`` uint8, top row first."""
-    from viewer.demo import Frame
-    from viewer.gl import Target, read_framebuffer, reset_state
+    ``OFFSET_VIEW`` inside a larger target, as the window has it (:func:`viewer.render.render_in_view`):
+    ``(h, w, 3)`` uint8, top row first."""
+    from viewer.render import render_in_view
 
-    w, h = run.size
-    ox, oy = OFFSET_VIEW
-    target = Target(run.ctx, (w + ox + 3, h + oy + 4))
-    try:
-        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=run.demo.new_camera(),
-                      labels=False, viewport=(ox, oy, w, h))
-        frame.use()
-        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        reset_state(run.ctx)
-        run.demo.render(frame)
-        return read_framebuffer(target.fbo, (ox, oy, w, h))
-    finally:
-        target.release()
+    return render_in_view(run.ctx, run.demo, run.size, OFFSET_VIEW)
 
 
 def expected_frame(run: CheckRun) -> dict[str, np.ndarray]:

@@ -82,24 +82,12 @@ def view_colors(show: str, scene: Scene, d: np.ndarray, t: np.ndarray, triangle:
 def offset_frame(run: Any, camera: Any = None, **overrides: Any) -> np.ndarray:
     """The demo's own ``render`` (the window's programs and uniforms, no labels) with ``overrides`` on its
     values, from ``camera`` (default: the demo's starting one), into a view offset by ``OFFSET`` inside a
-    larger target: ``(h, w, 3)`` uint8, top row first."""
-    from viewer.demo import Frame
-    from viewer.gl import Target, read_framebuffer, reset_state
+    larger target (:func:`viewer.render.render_in_view`): ``(h, w, 3)`` uint8, top row first."""
+    from viewer.render import render_in_view
 
-    w, h = run.size
-    ox, oy = OFFSET
     saved = run.demo.values
     run.demo.values = saved.with_(**overrides)
-    target = Target(run.ctx, (w + ox + 4, h + oy + 5))
     try:
-        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size,
-                      camera=camera if camera is not None else run.demo.new_camera(),
-                      labels=False, viewport=(ox, oy, w, h))
-        frame.use()
-        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        reset_state(run.ctx)
-        run.demo.render(frame)
-        return read_framebuffer(target.fbo, (ox, oy, w, h))
+        return render_in_view(run.ctx, run.demo, run.size, OFFSET, camera)
     finally:
-        target.release()
         run.demo.values = saved

@@ -38,8 +38,6 @@ from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, Differs, ImageClose
 from viewer.compare import edge_mask
-from viewer.demo import Frame
-from viewer.gl import Target, read_framebuffer, reset_state
 from viewer.params import Values
 
 
@@ -168,20 +166,11 @@ OFFSET = (13, 7)  # px: the view sits inside a larger target, as the window's su
 
 def displayed_frame(run: CheckRun) -> np.ndarray:
     """The demo's own ``render`` (the window's programs and uniforms, no labels) into a view offset by
-    ``OFFSET`` inside a larger target, read back as ``(h, w, 3)`` uint8, top row first."""
-    w, h = run.size
-    ox, oy = OFFSET
-    target = Target(run.ctx, (w + ox + 5, h + oy + 3))
-    try:
-        frame = Frame(ctx=run.ctx, target=target.fbo, size=target.size, camera=run.demo.new_camera(),
-                      labels=False, viewport=(ox, oy, w, h))
-        frame.use()
-        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        reset_state(run.ctx)
-        run.demo.render(frame)
-        return read_framebuffer(target.fbo, (ox, oy, w, h))
-    finally:
-        target.release()
+    ``OFFSET`` inside a larger target (:func:`viewer.render.render_in_view`), ``(h, w, 3)`` uint8, top
+    row first."""
+    from viewer.render import render_in_view
+
+    return render_in_view(run.ctx, run.demo, run.size, OFFSET)
 
 
 def expected_frame(run: CheckRun) -> dict[str, np.ndarray]:
