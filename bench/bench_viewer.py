@@ -182,6 +182,29 @@ def frame_times(app, frames: int) -> tuple[list[float], list[float]]:
     return full, bare
 
 
+def convergence(app, demo: str, orbit_frames: int = 20) -> tuple[float, float]:
+    """Orbit ``demo`` as a drag would for ``orbit_frames`` frames, stop, and time until the frame budget's
+    full-resolution frame is on screen; returns (seconds to converge, median ms of the orbit frames)."""
+    app.switch(demo)
+    for _ in range(5):
+        app.step()
+    orbit = []
+    for _ in range(orbit_frames):
+        app.live.camera.orbit(1.5, 0.0)
+        app.budget.input(app.clock())
+        t = time.perf_counter()
+        app.step()
+        app.ctx.screen.read(viewport=(0, 0, 1, 1))
+        orbit.append(time.perf_counter() - t)
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 30:
+        app.step()
+        app.ctx.screen.read(viewport=(0, 0, 1, 1))
+        if app.budget.refined:
+            break
+    return time.perf_counter() - t0, statistics.median(orbit) * 1000
+
+
 def ms(xs: list[float]) -> str:
     if not xs:
         return "n/a"
@@ -222,11 +245,7 @@ def main() -> int:
             print(f"  module edit -> new frame (goal <= 300 ms):  {ms(lat)}")
 
             print(f"\n[frame time at 1280x720, projection demo; {args.frames} alternating frames each]")
-            cache = app.window.ui_cache
-            drawn, reused = cache.drawn, cache.reused
             full, bare = frame_times(app, args.frames)
-            print(f"  UI cache (viewer/ui/ui_cache.py): rasterised {cache.drawn - drawn}, "
-                  f"composited {cache.reused - reused} of the full-UI frames")
             mf, mb = statistics.median(full), statistics.median(bare)
             print(f"  full UI (panels, notes, menu):  {ms(full)}")
             print(f"  bare glfw + moderngl, no imgui: {ms(bare)}")
@@ -234,11 +253,14 @@ def main() -> int:
             app.hide_ui = True
             hidden, bare2 = frame_times(app, max(args.frames // 2, 20))
             print(f"  panels hidden (lecture mode):   {ms(hidden)}  vs bare {ms(bare2)}")
-            app.hide_ui, cache.enabled = False, False
-            direct, bare3 = frame_times(app, max(args.frames // 2, 20))
-            print(f"  without the UI cache:           {ms(direct)}  vs bare {ms(bare3)}: ratio "
-                  f"{statistics.median(direct) / statistics.median(bare3):.2f}")
-            cache.enabled = True
+            app.hide_ui = False
+            print("\n[frame budget at 1280x720: orbit as a drag does, stop, time to the full-resolution frame]"
+                  " (goals: >= 20 fps orbiting, converged <= 1.5 s)")
+            for demo in ("transfer_function", "ray_tracing"):
+                runs = [convergence(app, demo) for _ in range(3)]
+                print(f"  {demo:18s} orbit median {statistics.median(r[1] for r in runs):6.1f} ms per frame, "
+                      f"converged {statistics.median(r[0] for r in runs):.2f} s after the last input "
+                      f"(runs: {', '.join(f'{r[0]:.2f}' for r in runs)})")
         finally:
             app.close()
         peak_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

@@ -796,45 +796,6 @@ def test_frame_budget_lowers_the_scale_while_dragging_and_refines_after():
     assert not b.owed(1.0 + SETTLE_S + 0.02)
 
 
-def test_the_ui_cache_composites_what_drawing_directly_draws(drv):
-    """A still UI is composited from its cached texture (viewer/ui/ui_cache.py), pixel for pixel what
-    rasterising imgui's draw lists over the frame gives; any change draws afresh."""
-    from viewer.ui.capture import read_pixels
-
-    app = drv.app
-    shots: list[np.ndarray] = []
-    swap = app.window.swap
-
-    def grab_then_swap() -> None:
-        shots.append(read_pixels(app.ctx.screen, (0, 0, *app.layout.fb_size)).astype(int))
-        swap()
-
-    app.window.swap = grab_then_swap
-    cache = app.window.ui_cache
-    try:
-        drv.frames(3)
-        drawn, reused = cache.drawn, cache.reused
-        drv.frames(3)
-        assert cache.drawn == drawn and cache.reused == reused + 3, "nothing changed: composited, not redrawn"
-        cache.enabled = False
-        drv.frames(1)
-        x, _, w, _ = app.layout.view_viewport()  # the panels either side (the view may refine meanwhile)
-        for cols in (slice(0, x), slice(x + w, None)):
-            assert np.abs(shots[-1][:, cols] - shots[-2][:, cols]).max() <= 2, "cached UI == UI drawn directly"
-        cache.enabled = True
-        drv.frames(1)
-        n = cache.drawn
-        app.live.set_values({"red": 0.25})  # the slider moves: its draw list changes
-        drv.frames(1)
-        assert cache.drawn == n + 1
-        drv.clock.advance(2.1)  # however still, drawn afresh every refresh interval
-        drv.frames(1)
-        assert cache.drawn == n + 2
-    finally:
-        app.window.swap = swap
-        cache.enabled = True
-
-
 def test_long_titles_are_elided_to_the_panel_and_keep_a_tooltip(drv):
     from viewer.ui.context import elided
 

@@ -57,7 +57,6 @@ class AppConfig:
     reference: bool = False  # open with the reference view (F3)
     print_timing: bool = False
     demo_package: str = "demos"  # where demos are found (tests use a copied package)
-    cache_ui: bool = True  # the UI rasterised only when it changed (viewer/ui/ui_cache.py)
     idle: bool = True  # sleep when nothing changes (False: draw every frame, as benchmarks do)
     orbit: bool = False  # orbit the camera every frame as a drag would (--orbit; interaction mode on)
     frame_stats: bool = False  # after --frames N: one JSON line of frame times, render scale and idle CPU
@@ -110,8 +109,7 @@ class App(Chrome, Pacing):
         self.shots_dir = Path(config.shots_dir or cwd / "cglab-shots")
         self.registry = Registry(package=config.demo_package)
         demo_id, start = self._resolve_start()  # usage errors end here, before a window opens
-        self.window = Window(config.size, "cglab", config.fullscreen, config.vsync, config.visible,
-                             cache_ui=config.cache_ui)
+        self.window = Window(config.size, "cglab", config.fullscreen, config.vsync, config.visible)
         self.ctx = self.window.ctx
         self.live = LiveDemo(self.ctx, self.registry, ShaderLibrary(config.shader_root or SHADER_ROOT, strict=False))
         self.ui = UIContext(probe=probe, high_contrast=config.high_contrast, clock=config.clock)
@@ -223,7 +221,7 @@ class App(Chrome, Pacing):
             self._guarded("mouse", self.view_input.update, layout, self.live)
         self._guarded("explain", self.inspector.update, self.live, layout.view_size(), in_frame=False)
         self._render_view(layout)
-        self.window.render_ui(self.reference.evaluations, self.clock())  # (its pictures re-upload under reused names)
+        self.window.render_ui()
         if self._shot == "ui":
             self._take_shot(layout, with_ui=True)
         self.window.swap()
@@ -232,8 +230,8 @@ class App(Chrome, Pacing):
         self.last_frame_ms = (time.perf_counter() - t0) * 1000
         self.frame_ms = self.last_frame_ms if self.frame_index == 1 else 0.9 * self.frame_ms + 0.1 * self.last_frame_ms
         now = self.clock()
-        if now - self._shown_at >= 1.0 or self.frame_index == 1:  # the top bar's figure: once a second, so
-            self.shown_frame_ms, self._shown_at = self.frame_ms, now  # a still UI stays still (the UI cache)
+        if now - self._shown_at >= 1.0 or self.frame_index == 1:  # the top bar's figure: once a second
+            self.shown_frame_ms, self._shown_at = self.frame_ms, now  # (changing every frame, it is unreadable)
             self.shown_scale = self.budget.scale
         if self.first_frame_s is None:
             self.first_frame_s = time.perf_counter() - self.t_start

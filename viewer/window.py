@@ -24,7 +24,7 @@ class Window:
     """One glfw window with its moderngl context (``gc_mode="context_gc"``) and imgui context."""
 
     def __init__(self, size: tuple[int, int] = (1280, 720), title: str = "cglab", fullscreen: bool = False,
-                 vsync: bool = True, visible: bool = True, samples: int = 0, cache_ui: bool = True) -> None:
+                 vsync: bool = True, visible: bool = True, samples: int = 0) -> None:
         from imgui_bundle import imgui, imgui_md  # first: sets PYGLFW_LIBRARY to imgui-bundle's GLFW
 
         glfw = importlib.import_module("glfw")  # after imgui_bundle, whatever an import sorter thinks
@@ -41,8 +41,6 @@ class Window:
                  (glfw.VISIBLE, bool(visible)), (glfw.SAMPLES, samples), (glfw.SCALE_TO_MONITOR, True))
         for hint, value in hints:
             glfw.window_hint(hint, value)
-        self.cache_ui = cache_ui  # draw the UI through a texture re-rendered only when it changes
-        self.ui_cache: Any = None
         self.handle = glfw.create_window(int(size[0]), int(size[1]), title, None, None)
         if not self.handle:
             glfw.terminate()
@@ -116,18 +114,13 @@ class Window:
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
 
-    def render_ui(self, key: Any = None, now: float | None = None) -> bool:
-        """Draw the UI built since :meth:`new_frame` over whatever is in the framebuffer, through
-        :class:`viewer.ui.ui_cache.UICache` (rasterised only when it changed; ``key`` names texture
-        contents that changed under the same name). True when the draw lists were rasterised."""
+    def render_ui(self) -> None:
+        """Draw the UI built since :meth:`new_frame` over whatever is in the framebuffer. (Caching it as a
+        texture and compositing that was tried: on llvmpipe the composite costs as much as drawing
+        imgui's lists, 12.9 vs 13.3 ms a frame in bench/bench_viewer.py, so it is drawn directly.)"""
         imgui = self.imgui
         imgui.render()
-        if self.ui_cache is None:
-            from viewer.ui.ui_cache import UICache
-
-            self.ui_cache = UICache(self.ctx, enabled=self.cache_ui)
-        return self.ui_cache.draw(imgui.get_draw_data(), imgui.backends.opengl3_render_draw_data,
-                                  (key, self.formulas.uploads), now)
+        imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
 
     def swap(self) -> None:
         self.glfw.swap_buffers(self.handle)
@@ -170,8 +163,6 @@ class Window:
         except Exception:  # best effort at exit
             pass
         self.formulas.close()
-        if self.ui_cache is not None:
-            self.ui_cache.release()
         imgui.backends.opengl3_shutdown()
         imgui.backends.glfw_shutdown()
         imgui.destroy_context()

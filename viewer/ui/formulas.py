@@ -33,7 +33,6 @@ class FormulaImages:
         self._jobs: dict[str, Future[Formula]] = {}
         self._textures: dict[str, tuple[moderngl.Texture, tuple[float, float]]] = {}
         self.errors: dict[str, str] = {}  # tex -> message, for formulas the typesetter refused
-        self.uploads = 0  # textures created so far (the UI cache's key)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="cglab-typeset")
 
     def _key(self, tex: str, size_px: float, color: str, display: bool) -> str:
@@ -89,7 +88,6 @@ class FormulaImages:
         tex = self.ctx.texture((w, h), 4, np.ascontiguousarray(rgba).tobytes())  # row 0 = top = imgui's uv 0
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self._textures[key] = (tex, (float(w), float(h)))
-        self.uploads += 1  # a new name may reuse a released one: the UI cache draws afresh
 
     def release(self) -> None:
         for tex, _ in self._textures.values():
