@@ -174,6 +174,7 @@ class Overlay:
             lines = ["The tables are too small here:", "Tab hides the panels", "(or enlarge the window)"]
             hint = min(lab.fit(line, hint, w - 8, 0.6)[1] for line in lines)
             for i, line in enumerate(lines):
+                line, _ = lab.fit(line, hint, w - 8, 1.0)  # at the smallest size, drop words rather than clip
                 lab.text(rect, line, x0 + w / 2, y0 + h / 2 + (i - 1) * hint * 1.4, hint, TEXT, "cc", NO_BOX)
             return
         bold = int(px * 1.1)
