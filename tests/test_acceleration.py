@@ -178,3 +178,21 @@ def test_planted_traversal_bugs_fail_the_checks(ctx, broken_shaders, tmp_path, b
         r = run_check(ctx, DEMO, CHECKS[name], lib, artifacts=tmp_path / "art")
         assert not r.passed and not r.error, (bug, name, r.value, r.error)
         assert {p.name for p in r.artifacts} == {"reference.png", "gpu.png", "diff.png"}
+
+
+def test_no_labels_leaves_the_words_out_of_both_views(ctx, shaders):
+    from demos.acceleration.overlay import TEXT
+    from viewer.registry import Registry
+    from viewer.render import instantiate, render_image
+
+    inst = instantiate(ctx, Registry().load("acceleration"), shaders)
+    try:
+        for view in ("2d", "3d"):
+            inst.demo.values = inst.demo.values.with_(view=view)
+            words = render_image(ctx, inst.demo, (640, 400), labels=True)
+            bare = render_image(ctx, inst.demo, (640, 400), labels=False)
+            is_text = np.all(np.abs(words.astype(int) - TEXT[:3]) <= 2, axis=-1)
+            assert is_text.sum() > 50, f"{view}: the words are drawn with labels on"
+            assert not np.all(np.abs(bare.astype(int) - TEXT[:3]) <= 2, axis=-1).any(), f"{view}: words left in"
+    finally:
+        inst.release()

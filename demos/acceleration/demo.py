@@ -165,15 +165,17 @@ class AccelerationDemo(Demo):
         v = self.values
         if v.view == "2d":
             def make() -> np.ndarray:
-                img = draw_2d((w, h), v)
+                img = draw_2d((w, h), v, frame.labels)
                 return np.dstack([img, np.full(img.shape[:2], 255, np.uint8)])
 
-            self._blit(frame, ("2d", w, h, tuple(map(str, v.items()))), make)
+            self._blit(frame, ("2d", w, h, frame.labels, tuple(map(str, v.items()))), make)
             return
         view, proj = frame.camera.view(), frame.camera.projection(w / max(h, 1))
         rect = self.scaled.begin(frame, v.render_scale)
         self._trace(view, proj, rect, _SHOW_CODE[v.show])
         self.scaled.end(frame)
+        if not frame.labels:  # the title and the colour bar are words (--no-labels, the checks)
+            return
         title, bar = title_3d(v)
         key = ("3d", w, h, tuple(map(str, title)), bar)
         self._blit(frame, key, lambda: overlay_3d((w, h), title, bar))

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from demos.acceleration.overlay import DIM, TEXT, font, text_box, text_px
+from demos.acceleration.overlay import BOX, DIM, TEXT, font, text_box, text_px
 from demos.acceleration.reference import LABELS, Structure
 from demos.acceleration.scene import ray_2d, scene_structure_2d, segments_2d
 
@@ -46,8 +46,26 @@ def shown_nodes(s: Structure, v) -> tuple[np.ndarray, int | None]:
     return np.flatnonzero(tree.depth <= int(v.depth)), None
 
 
-def draw_2d(size: tuple[int, int], v) -> np.ndarray:
-    """The 2D view at ``size`` ``(w, h)``: ``(h, w, 3)`` uint8."""
+class _NoWords:
+    """An ``ImageDraw`` that draws every shape but no text, for ``--no-labels`` (``cglab shot``, checks)."""
+
+    def __init__(self, draw) -> None:
+        self._draw = draw
+
+    def __getattr__(self, name: str):
+        return getattr(self._draw, name)
+
+    def rectangle(self, xy, fill=None, outline=None, width=1) -> None:
+        if fill != BOX:  # a text box's background goes with its words
+            self._draw.rectangle(xy, fill=fill, outline=outline, width=width)
+
+    def text(self, *args, **kwargs) -> None:
+        return None
+
+
+def draw_2d(size: tuple[int, int], v, words: bool = True) -> np.ndarray:
+    """The 2D view at ``size`` ``(w, h)``: ``(h, w, 3)`` uint8; ``words`` off leaves out the titles,
+    ticks and legends (``frame.labels``)."""
     from PIL import Image, ImageDraw
 
     w, h = size
@@ -73,7 +91,7 @@ def draw_2d(size: tuple[int, int], v) -> np.ndarray:
         walk = s.walk(o[None], d[None], log=True)
     layer = Image.new("RGBA", (w, h), (0, 0, 0, 0))
     ld = ImageDraw.Draw(layer)
-    draw = ImageDraw.Draw(img)
+    draw = ImageDraw.Draw(img) if words else _NoWords(ImageDraw.Draw(img))
     draw.rectangle([x0, y0, x0 + side, y0 + side], outline=(70, 74, 86))
     lw = max(1, px // 9)
     tested, rejected, visited = set(), [], []
@@ -117,7 +135,7 @@ def draw_2d(size: tuple[int, int], v) -> np.ndarray:
             a, b = P(tree.lo[k]), P(tree.hi[k])
             ld.rectangle([a[0], b[1], b[0], a[1]], outline=(*REJECTED, 255), width=2 * lw)
     img.paste(Image.alpha_composite(img.convert("RGBA"), layer).convert("RGB"))
-    draw = ImageDraw.Draw(img)
+    draw = ImageDraw.Draw(img) if words else _NoWords(ImageDraw.Draw(img))
     pts = P(seg)
     hit_id = int(walk.triangle[0]) if walk is not None else -1
     for i, (p, q) in enumerate(pts):
