@@ -11,8 +11,8 @@ import demos.bidirectional.reference as ref
 from demos.bidirectional import DEFAULTS, DEMO, mis_weights, path_pdfs, strategies, trace_bdpt
 from demos.bidirectional.views import Slot
 from viewer.check_run import run_check
-from viewer.light_transport import SceneTracer, build_room, cornell_room, triangle_texture_data
-from viewer.render import instantiate
+from viewer.light_transport import MIRROR, TRAY_GAP, SceneTracer, build_room, cornell_room, triangle_texture_data
+from viewer.render import instantiate, render_image
 
 BY_NAME = {c.name: c for c in DEMO.checks}
 
@@ -43,6 +43,29 @@ def test_the_upturned_light_faces_the_ceiling():
         assert scene["areas"].sum() == pytest.approx(0.130 * 0.105)
     assert up["corners"][up["emitters"]][..., 1].max() == pytest.approx(0.5488 - 0.08)
     assert triangle_texture_data(up).shape == (32, 4, 4)
+
+
+def test_the_caustic_light_faces_a_mirror_tray_under_it():
+    room = build_room({"scene": "caustic", "light_drop": 0.08})
+    light = room["corners"][room["emitters"]]
+    assert (np.cross(light[:, 1] - light[:, 0], light[:, 2] - light[:, 0])[:, 1] < 0).all()  # facing down
+    tray = np.flatnonzero(room["kind"][room["material"]] == MIRROR)
+    assert len(tray) == 2 and room["groups"][-1].tolist() == [32, 2]
+    c = room["corners"][tray]
+    assert c[..., 1] == pytest.approx(0.5488 - 0.08 - TRAY_GAP)
+    assert (np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])[:, 1] > 0).all()  # facing the light
+    assert len(build_room({"scene": "indirect"})["corners"]) == 32  # the other rooms unchanged
+
+
+def test_mis_weights_skip_connections_on_a_mirror():
+    """x_1 a mirror on a path of k = 4: strategies 1 and 2 connect on it (p = 0); 0 and 3 share its delta."""
+    tr, xp, xn, xm = _fixed_path(4)
+    pl, pe = path_pdfs(tr, xp, xn, xm)
+    delta = np.array([[False, True, False, False]])
+    for heuristic in ("power", "balance", "uniform"):
+        w = mis_weights(pl, pe, 4, heuristic, delta)[0]
+        assert w[1] == w[2] == 0 and w.sum() == pytest.approx(1.0) and w[0] > 0 and w[3] > 0
+    assert mis_weights(pl, pe, 1, "power", delta)[0].tolist() == [1.0, 0.0]  # the path tracer: s = 0 alone
 
 
 def test_strategies_are_every_s_with_two_camera_vertices():
@@ -141,6 +164,25 @@ def test_passes_do_not_change_the_estimate(ctx, shaders):
         inst.release()
 
 
+def test_equal_time_gives_the_path_tracer_n_times_the_fixed_ratio(ctx, shaders):
+    """Headless (no clock): N_path = round(N · TIME_RATIO), BDPT N; at equal samples both N."""
+    from demos.bidirectional.demo import TIME_RATIO
+
+    inst = instantiate(ctx, DEMO, shaders)
+    try:
+        demo = inst.demo
+        for at, n_path in (("time", round(4 * TIME_RATIO)), ("samples", 4)):
+            demo.values = demo.values.with_(view="compare", compare_at=at, spp=4, scene="furnace", max_length=2)
+            render_image(ctx, demo, (48, 24))
+            assert (demo.slots["path"].count, demo.slots["bdpt"].count) == (n_path, 4)
+            assert demo.time_ratio(False) == (TIME_RATIO, False)
+        demo.slots["bdpt"].seconds, demo.slots["path"].seconds = 3.0, 1.0  # as the window would have timed
+        r, measured = demo.time_ratio(True)
+        assert measured and r == pytest.approx(3.0 * demo.slots["path"].traced / demo.slots["bdpt"].traced)
+    finally:
+        inst.release()
+
+
 def test_every_check_passes(ctx, shaders):
     for c in DEMO.checks:
         r = run_check(ctx, DEMO, c, shaders)
@@ -207,3 +249,25 @@ def test_cpu_checks_fail_for_a_planted_bias(ctx, shaders, monkeypatch):
     real = ref.mis_weights
     monkeypatch.setattr(ref, "mis_weights", lambda *a: real(*a) ** 2)
     _fails(_run(ctx, shaders, ("gpu_vs_cpu", "mean_vs_cpu", "strategies_vs_cpu")))
+
+
+def test_mirror_connections_left_in_the_mis_sum_fail_the_caustic_checks(ctx, broken_shaders):
+    """The strategies connecting on the tray's mirror counted in Σ p_i^β: the caustic's s = 0 paths lose
+    their weight — biased."""
+    lib = broken_shaders.edit("bidirectional/bdpt.frag", "        if (pd[i - 1] || pd[i]) continue;", "")
+    _fails(_run(ctx, lib, ("mean_vs_cpu_caustic", "strategies_vs_cpu_caustic")))
+
+
+def test_mirror_density_as_impossible_fails_the_caustic_strategies(ctx, broken_shaders):
+    """The density after a mirror 0 (the delta not cancelled): strategies beyond the mirror double-count."""
+    lib = broken_shaders.edit("bidirectional/bdpt.frag", "if (u_kind[m] == MIRROR) return 1.0;",
+                              "if (u_kind[m] == MIRROR) return 0.0;")
+    _fails(_run(ctx, lib, ("strategies_vs_cpu_caustic",)))
+
+
+def test_cpu_mirror_weights_fail_for_a_planted_bias(ctx, shaders, monkeypatch):
+    """The CPU twin ignoring the mirrors in its weights fails the caustic's GPU-vs-CPU mean."""
+    real = ref.mis_weights
+    monkeypatch.setattr(ref, "mis_weights", lambda pl, pe, s_max, heuristic, delta=None: real(pl, pe, s_max,
+                                                                                                 heuristic))
+    _fails(_run(ctx, shaders, ("mean_vs_cpu_caustic", "strategies_vs_cpu_caustic")))

@@ -19,8 +19,10 @@ count)`` ranges of objects, whose bounding boxes the GPU tests first).
 Scenes (``build_room``): ``cornell``, the published Cornell box (corners in mm from the Cornell Program
 of Computer Graphics' data page, scaled to metres; Bitterli's reflectances and ``L_e = (17, 12, 4)``);
 ``indirect``, the same room with its light turned to face the ceiling ``light_drop`` m under it, so
-everything but a patch of ceiling is lit only indirectly; ``furnace``, an inward icosphere of albedo
-0.5 emitting 0.5 (radiance exactly ``L = L_e/(1 − a) = 1``, pbrt-v4's furnace test).
+everything but a patch of ceiling is lit only indirectly; ``caustic``, the published light ``light_drop`` m
+under the ceiling facing down into a mirror tray ``TRAY_GAP`` under it, which throws its light onto the
+ceiling (a caustic, ``L S D``) that lights the rest of the room (``L S D D E``); ``furnace``, an inward
+icosphere of albedo 0.5 emitting 0.5 (radiance exactly ``L = L_e/(1 − a) = 1``, pbrt-v4's furnace test).
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ FURNACE_CENTRE, FURNACE_RADIUS = (0.278, 0.2744, 0.2796), 2.0
 CORNELL_FOV = float(np.degrees(2 * np.arctan(12.5 / 35.0)))  # 35 mm lens on a 25 mm film
 CAMERA_DEFAULTS: dict[str, Any] = {"yaw": 180.0, "pitch": 0.0, "distance": float(0.8 + 0.2796),
                                    "target": (0.278, 0.273, 0.2796), "fov": CORNELL_FOV, "near": 0.01, "far": 20.0}
+TRAY_GAP, TRAY_HALF, TRAY_KS = 0.04, (0.2, 0.18), 0.9  # the caustic scene's mirror tray (m) and its k_s
 MAX_MATERIALS, MAX_EMITTERS, MAX_GROUPS = 8, 128, 32  # scene.glsl's uniform arrays
 
 _WALLS = {  # quads (mm) of the published data: floor, ceiling, back, green (left) and red (right) wall
@@ -89,12 +92,16 @@ def _finish(corners: np.ndarray, material: np.ndarray, rows: list[tuple], groups
 def cornell_room(light: str = "ceiling", light_drop: float = 0.08, floor: str = "lambert", ks: float = 0.8,
                  gloss: float = 60.0) -> dict[str, np.ndarray]:
     """The Cornell box; ``light = "ceiling"``: the published light facing down just under the ceiling;
-    ``"up"``: the same light ``light_drop`` m under the ceiling, facing it (indirect light only below).
+    ``"up"``: the same light ``light_drop`` m under the ceiling, facing it (indirect light only below);
+    ``"tray"``: the light ``light_drop`` m under the ceiling facing down, a mirror tray (``TRAY_HALF``,
+    ``k_s = TRAY_KS``) ``TRAY_GAP`` under it: the room is lit through the mirror and the ceiling.
     ``floor``: ``lambert`` or ``glossy`` (``ks``, Phong exponent ``gloss``)."""
     inside = np.array([278.0, 274.4, 279.6])
     floor_row = (GLOSSY, WHITE, ks, gloss, (0, 0, 0)) if floor == "glossy" else (LAMBERT, WHITE, 0.0, 1.0, (0, 0, 0))
     rows = [(LAMBERT, WHITE, 0.0, 1.0, (0, 0, 0)), (LAMBERT, RED, 0.0, 1.0, (0, 0, 0)),
             (LAMBERT, GREEN, 0.0, 1.0, (0, 0, 0)), (LAMBERT, LIGHT_ALBEDO, 0.0, 1.0, LIGHT_LE), floor_row]
+    if light == "tray":
+        rows.append((MIRROR, WHITE, TRAY_KS, 1.0, (0, 0, 0)))
     tris, mats = [], []
 
     def add(quad: Any, towards: np.ndarray, m: int) -> None:
@@ -105,13 +112,19 @@ def cornell_room(light: str = "ceiling", light_drop: float = 0.08, floor: str = 
         add(quad, inside, {"floor": 4, "red": 1, "green": 2}.get(name, 0))
     centre = _LIGHT_CENTRE - (0.0, 0.0 if light == "ceiling" else light_drop / MM - 0.5, 0.0)
     signs = np.array([[-1, 0, -1], [1, 0, -1], [1, 0, 1], [-1, 0, 1]], dtype=np.float64)
-    add(centre + signs * _LIGHT_HALF, centre + np.array([0.0, -100.0 if light == "ceiling" else 100.0, 0.0]), 3)
+    add(centre + signs * _LIGHT_HALF, centre + np.array([0.0, 100.0 if light == "up" else -100.0, 0.0]), 3)
     for blocks in (_SHORT, _TALL):
         mid = np.mean(np.asarray(blocks, dtype=np.float64).reshape(-1, 3), axis=0)
         for quad in blocks:
             q = np.asarray(quad, dtype=np.float64)
             add(q, 2 * q.mean(axis=0) - mid, 0)  # outward
-    return _finish(np.concatenate(tris) * MM, np.array(mats, dtype=np.int64), rows, [(0, 12), (12, 10), (22, 10)])
+    groups = [(0, 12), (12, 10), (22, 10)]
+    if light == "tray":
+        tray = centre - (0.0, TRAY_GAP / MM, 0.0)
+        half = np.array([TRAY_HALF[0], 0.0, TRAY_HALF[1]]) / MM
+        add(tray + signs * half, tray + np.array([0.0, 100.0, 0.0]), len(rows) - 1)  # facing the light
+        groups.append((32, 2))
+    return _finish(np.concatenate(tris) * MM, np.array(mats, dtype=np.int64), rows, groups)
 
 
 def icosphere(levels: int = 1, radius: float = 1.0) -> np.ndarray:
@@ -144,11 +157,12 @@ def furnace() -> dict[str, np.ndarray]:
 
 
 def build_room(params: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """``params["scene"]``: ``cornell``, ``indirect`` or ``furnace`` (with ``light_drop``, ``floor``, ``ks``,
-    ``gloss`` when given)."""
+    """``params["scene"]``: ``cornell``, ``indirect``, ``caustic`` or ``furnace`` (with ``light_drop``, ``floor``,
+    ``ks``, ``gloss`` when given)."""
     if params["scene"] == "furnace":
         return furnace()
-    return cornell_room("ceiling" if params["scene"] == "cornell" else "up", float(params.get("light_drop", 0.08)),
+    light = {"cornell": "ceiling", "caustic": "tray"}.get(params["scene"], "up")
+    return cornell_room(light, float(params.get("light_drop", 0.08)),
                         str(params.get("floor", "lambert")), float(params.get("ks", 0.8)),
                         float(params.get("gloss", 60.0)))
 

@@ -8,11 +8,14 @@
 - ``strategies_sum``: the strategies view's cells, traced one by one, add up to the image view;
 - ``unweighted_agree``: an unweighted strategy of one length alone estimates that length's paths, so it
   must equal the weighted sum of that length (the MIS weights sum to 1), by the image means;
+- ``gpu_vs_cpu_caustic``, ``mean_vs_cpu_caustic``: the same two in the caustic scene (a mirror tray under
+  the light): the mirrors' deltas in the MIS weights (connections on a mirror skipped, its delta cancelled);
 - ``rmse_ratio``: in the indirectly lit room, BDPT's RMSE against the converged image (from each one's own
   per-pixel variance, both being unbiased) is below the path tracer's at the same samples per pixel.
 
 Planted biases seen to fail (tests/test_bidirectional.py and the report): the power dropped from the MIS
-numerator, ``α_1`` without its ``π``, a strategy filter that ignores ``t``, wrong area-pdf conversions.
+numerator, ``α_1`` without its ``π``, a strategy filter that ignores ``t``, wrong area-pdf conversions, a
+strategy connecting on a mirror left in the MIS sum.
 """
 
 from __future__ import annotations
@@ -31,6 +34,8 @@ from viewer.stats import Furnace, MeanWithinCI, WelchImages
 CPU_SEED = 20231
 FURNACE = {"scene": "furnace", "max_length": 8, "spp": 64}
 SMALL = (16, 16)
+CAUSTIC = {"scene": "caustic", "spp": 128, "render_scale": 1.0}
+CAUSTIC_SIZE = (12, 12)
 K_CELLS = 4  # the strategies of paths of up to this many vertices are compared with the CPU's one by one
 K_AGREE = 3  # the path length whose strategies are compared unweighted
 # unweighted, s = 0 (a BSDF ray must hit the light) is too skewed for normal means at 256 spp, and s = 2 has
@@ -189,6 +194,16 @@ CHECKS: tuple[Check, ...] = (
           params={"spp": 256, "render_scale": 1.0}, size=SMALL),
     Check("mean_bdpt_vs_path", mean_difference(gpu_of("bdpt"), gpu_of("path", 1)), zeros3, MeanWithinCI(),
           _WHY_MEAN, params={"spp": 256, "light_drop": 0.2}, size=SMALL),
+    Check("gpu_vs_cpu_caustic", displayed, cpu_of_values(96), WelchImages(), _WHY_WELCH + "; the caustic scene: "
+          "every path through the mirror tray has a delta vertex, which the weights must skip and cancel",
+          params=CAUSTIC, size=CAUSTIC_SIZE),
+    Check("mean_vs_cpu_caustic", mean_difference(displayed, cpu_of_values(96)), zeros3, MeanWithinCI(), _WHY_MEAN
+          + "; the caustic scene (the light reaches the room only by the mirror tray and the ceiling)",
+          params=CAUSTIC, size=CAUSTIC_SIZE),
+    Check("strategies_vs_cpu_caustic", strategies_gpu, zeros_of_cells, MeanWithinCI(),
+          f"the weighted strategy cells of k ≤ {K_CELLS} in the caustic scene, GPU minus CPU, as above: a strategy "
+          "beyond a mirror vertex must weigh the path by the mirror's delta cancelled (density 1), not as impossible",
+          params=CAUSTIC, size=CAUSTIC_SIZE),
     Check("strategies_vs_cpu", strategies_gpu, zeros_of_cells, MeanWithinCI(),
           f"each weighted strategy cell of k ≤ {K_CELLS}: its mean over the image, GPU minus CPU, is 0 within its "
           "standard error (z-tests, Šidák over cells and channels): the MIS weights themselves, not only their sum",

@@ -5,6 +5,11 @@ Every picture is ``shaders/bidirectional/bdpt.frag`` accumulated into float targ
 (:mod:`demos.bidirectional.passes`), shown with an exposure and sRGB (``path_tracing/display.frag``).
 An estimate restarts whenever anything it depends on changes; raising ``spp`` continues it. ``cglab shot``
 traces all ``spp`` samples in its one ``render`` call; the window adds a band of rows per frame.
+
+``compare_at = time`` gives the path tracer the samples BDPT's time buys: ``N_path = round(N · r)`` with
+``r = t_BDPT / t_path`` the time per sample of each. The window measures ``r`` on its GPU from the two
+accumulators' own pass timings; ``cglab shot`` and the checks (no clock in a golden image) use the
+constant :data:`TIME_RATIO`, measured (see there).
 """
 
 from __future__ import annotations
@@ -27,7 +32,13 @@ from viewer.light_transport import CAMERA_DEFAULTS, build_room
 from viewer.params import Bool, Choice, Float, Int, Schema, Values
 
 _TRI = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]], dtype="f4")
-SCENES = ("indirect", "cornell", "furnace")
+SCENES = ("indirect", "cornell", "caustic", "furnace")
+COMPARE_AT = ("samples", "time")
+# t_BDPT / t_path per sample (headless pictures use it, so that they stay deterministic): measured on llvmpipe
+# (2 shared cores), default scene (indirect, k = 5, power), 80×45 at 64 spp each, seeds 1..5 after a warm-up:
+# 1.32 … 2.40, median 1.97 (the caustic scene: 1.57 … 1.74, median 1.63)
+TIME_RATIO = 2.0
+MAX_TIME_SPP = 4096
 TRACED = ("scene", "light_drop", "max_length", "heuristic", "estimator", "weighted", "seed", "render_scale")
 
 
@@ -54,10 +65,14 @@ class BidirectionalDemo(Demo):
     schema = Schema((
         Choice("view", "image", "image: the estimate; strategies: every (s, t) on its own (Veach's figure); "
                "compare: path tracing and BDPT at the same samples per pixel", choices=VIEWS, group="view"),
+        Choice("compare_at", "samples", "compare view: samples: both N spp; time: BDPT N spp, the path tracer "
+               "the samples BDPT's time buys (measured in the window, a fixed measured ratio in shots)",
+               choices=COMPARE_AT, group="view", when={"view": "compare"}),
         Choice("scene", "indirect", "indirect: the Cornell box with its light turned to face the ceiling; cornell: "
-               "the published box; furnace: albedo 0.5, emission 0.5 (L = 1)", choices=SCENES, group="scene"),
-        Float("light_drop", 0.08, "How far under the ceiling the upturned light hangs (m)", lo=0.01, hi=0.3,
-              step=0.01, group="scene", when={"scene": "indirect"}),
+               "the published box; caustic: the light faces a mirror tray that throws it onto the ceiling; "
+               "furnace: albedo 0.5, emission 0.5 (L = 1)", choices=SCENES, group="scene"),
+        Float("light_drop", 0.08, "How far under the ceiling the upturned (or tray) light hangs (m)", lo=0.01,
+              hi=0.3, step=0.01, group="scene", when={"scene": ("indirect", "caustic")}),
         Choice("estimator", "bdpt", "bdpt: every strategy s = 0 … k−1; path: s ≤ 1 only (the path tracer with "
                "NEE and MIS)", choices=ESTIMATORS, group="estimator", when={"view": ("image", "strategies")}),
         Choice("heuristic", "power", "MIS weights: power w = p_s² / Σ p_i², balance w = p_s / Σ p_i, uniform "
@@ -87,9 +102,12 @@ class BidirectionalDemo(Demo):
         self.slots: dict[str, Accumulator] = {}
 
     def estimate(self, values: Values, camera: OrbitCamera, size: tuple[int, int], slot: Slot,
-                 progressive: bool = False, budget: float = FRAME_BUDGET) -> Accumulator:
+                 progressive: bool = False, budget: float = FRAME_BUDGET, target: int | None = None,
+                 hold: bool = False) -> Accumulator:
         """The accumulated estimate of ``slot`` at ``size`` (tracing pixels): restarted when anything it depends
-        on changed, then advanced — to ``spp`` now, or (``progressive``) by one band of rows within ``budget``."""
+        on changed, then advanced — to ``target`` (default ``spp``) now, or (``progressive``) by one band of rows
+        within ``budget``. ``hold``: a count past a moving target is kept (unless ``spp`` was lowered)."""
+        target = int(values.spp if target is None else target)
         scene_key = (values.scene, values.light_drop)
         if self.sampler.scene_key != scene_key:
             self.sampler.load(build_room({"scene": values.scene, "light_drop": values.light_drop}), scene_key)
@@ -98,15 +116,16 @@ class BidirectionalDemo(Demo):
         acc = self.slots.get(slot.name)
         if acc is None:
             acc = self.slots[slot.name] = Accumulator(self.gl)
-        if acc.key != key or acc.size != tuple(size) or acc.count > values.spp:
+        if acc.key != key or acc.size != tuple(size) or values.spp < acc.asked or (acc.count > target and not hold):
             acc.reset(size, key)
+        acc.asked, acc.target = int(values.spp), target
         weighted = values.weighted or slot.only == (-1, -1)
         uniforms = {**camera_uniforms(camera, acc.size),
                     **trace_uniforms(values, slot.only, weighted, slot.estimator)}
         if progressive:
-            self.sampler.advance(acc, values.spp, uniforms, budget)
+            self.sampler.advance(acc, target, uniforms, budget)
         else:
-            self.sampler.complete(acc, values.spp, uniforms)
+            self.sampler.complete(acc, target, uniforms)
         return acc
 
     def gpu_estimate(self, values: Values, size: tuple[int, int], slot: Slot | None = None,
@@ -123,7 +142,25 @@ class BidirectionalDemo(Demo):
         return self.gpu_estimate(self.values, size, camera=camera)["image"].astype(np.float32)
 
     def pending(self) -> bool:
-        return any(a.count < self.values.spp or a.row > 0 for a in self.slots.values()) or not self.slots
+        return any(a.count < a.target or a.row > 0 for a in self.slots.values()) or not self.slots
+
+    def time_ratio(self, measured: bool) -> tuple[float, bool]:
+        """``r = t_BDPT / t_path`` per sample: from the compare view's accumulators when ``measured`` and both
+        have timed passes, else :data:`TIME_RATIO`; and whether it was measured."""
+        b, p = self.slots.get("bdpt"), self.slots.get("path")
+        if measured and b is not None and p is not None and b.traced and p.traced and b.seconds and p.seconds:
+            return (b.seconds / b.traced) / (p.seconds / p.traced), True
+        return TIME_RATIO, False
+
+    def targets(self, shown: tuple[Slot, ...], measured: bool) -> list[tuple[int, bool]]:
+        """Each slot's samples per pixel and whether it holds a count past it (the equal-time path tracer's
+        target moves with the measured ratio): ``N`` each, or ``round(N r)`` for the path tracer at equal time."""
+        v = self.values
+        if v.view != "compare" or v.compare_at != "time":
+            return [(v.spp, False)] * len(shown)
+        r, _ = self.time_ratio(measured)
+        n_path = int(min(max(round(v.spp * r), 1), MAX_TIME_SPP))
+        return [(n_path, True) if s.name == "path" else (v.spp, False) for s in shown]
 
     # --- drawing ---------------------------------------------------------------------------------
     def render(self, frame: Frame) -> None:
@@ -136,9 +173,11 @@ class BidirectionalDemo(Demo):
             self.slots.pop(name).release()
         budget = FRAME_BUDGET / len(shown_slots)
         shown = []
-        for slot, rect in zip(shown_slots, layout(v.view, v.max_length, frame.rect), strict=True):
+        for slot, rect, (target, hold) in zip(shown_slots, layout(v.view, v.max_length, frame.rect),
+                                              self.targets(shown_slots, progressive), strict=True):
             size = (max(1, round(rect[2] * v.render_scale)), max(1, round(rect[3] * v.render_scale)))
-            shown.append((slot, rect, self.estimate(v, frame.camera, size, slot, progressive, budget)))
+            shown.append((slot, rect, self.estimate(v, frame.camera, size, slot, progressive, budget, target, hold)))
+        self._measured = progressive
         gain = v.cell_gain if v.view == "strategies" else 1.0
         for slot, rect, acc in shown:
             self._show(acc, rect, v.exposure * gain)
@@ -169,7 +208,8 @@ class BidirectionalDemo(Demo):
             title = slot.title
         else:
             est = "bidirectional path tracing" if v.estimator == "bdpt" else "path tracing (s ≤ 1)"
-            title = {"furnace": "The furnace: L = 1 − 0.5^k", "cornell": "The Cornell box"}.get(
+            title = {"furnace": "The furnace: L = 1 − 0.5^k", "cornell": "The Cornell box",
+                     "caustic": "A mirror tray under the light: a caustic on the ceiling"}.get(
                 v.scene, "Light facing the ceiling: indirect light") + ", " + est
         px = _fit(labels, rect, title, 1.0)
         if px:
@@ -177,6 +217,8 @@ class BidirectionalDemo(Demo):
         sub = ""
         if v.view == "compare" and acc.count:
             sub = f"relative RMSE ≈ {rmse_estimate(acc.read()):.3f}"
+            if v.compare_at == "time":
+                sub = f"N = {acc.count} spp, " + sub
             other = self.slots.get("path")
             if slot.name == "bdpt" and other is not None and other.count:
                 ratio = rmse_estimate(other.read()) / max(rmse_estimate(acc.read()), 1e-12)
@@ -192,6 +234,10 @@ class BidirectionalDemo(Demo):
         v = self.values
         n = min(a.count for a in accs)
         line = f"N = {n} spp" + (" each" if len(accs) > 1 else "") + (f" of {v.spp}" if n < v.spp else "")
+        if v.view == "compare" and v.compare_at == "time":
+            r, measured = self.time_ratio(getattr(self, "_measured", False))
+            line = f"equal time: path tracing N·r spp, r = t_BDPT / t_path = {r:.2f} " + \
+                ("(measured here)" if measured else "(fixed, llvmpipe)")
         detail = f"k ≤ {v.max_length} vertices, {v.heuristic} heuristic" + \
             (f", cells × {v.cell_gain:g}" if v.view == "strategies" else "") + \
             (", unweighted C(s,t)" if v.view == "strategies" and not v.weighted else "") + \

@@ -27,6 +27,20 @@ Since $\sum_s w_s = 1$, the weighted strategy images **sum to the image** (the *
 thesis); unweighted, each is on its own an estimate of all paths of its length. Restricting $i \le 1$ gives
 exactly the path tracer with NEE and MIS (the *compare* view, same $N$).
 
+**Mirrors** (the *caustic* scene: the light faces a mirror tray that throws it onto the ceiling). A mirror's
+BSDF is a delta, so no connection may end on a mirror vertex $x_j$: the strategies $i = j$ and $i = j + 1$ have
+$p_i = 0$. Every other strategy samples the vertex after the mirror by that same delta (from the light side if
+$i \ge j + 2$, from the eye's if $i \le j - 1$), so it cancels in $p_i / p_s$: it is set to 1 in $p_L$, $p_E$
+(Veach 10.3.5). The ceiling's caustic, $L\,S\,D\,E$, has no strategy with $t \ge 2$ but $s = 0$ — the path
+tracer's own; only light tracing ($t = 1$) would resolve it. The room it lights, $L\,S\,D\,D\,E$, is made by
+$s = 3, t = 2$: the light subpath's ceiling vertex joined to the camera's first vertex.
+
+**Equal time** (*compare*, `compare_at = time`). A BDPT sample costs $r = t_\mathrm{BDPT} / t_\mathrm{path}$ path
+tracer samples, so at equal time the path tracer gets $N_\mathrm{path} = \mathrm{round}(N r)$ and its RMSE falls by
+$\sqrt r$: BDPT wins at equal time only if its RMSE at equal $N$ is more than $\sqrt r$ times lower. The window
+measures $r$ from both estimates' pass timings on its GPU; pictures (`cglab shot`, goldens) use the fixed $r = 2.0$,
+the median measured on llvmpipe in the default scene (1.3 … 2.4 over runs on a shared CPU; 1.6 in the caustic).
+
 **RMSE.** Both are unbiased, so the error against the converged image is noise: $\mathrm{RMSE} \approx \sqrt{\overline{s^2}/N}$.
 The strategies with $t = 1$ (light tracing, which splats to other pixels) are not used here; the weights sum to 1 over the others.
 Paths are cut at $k$ vertices: in the furnace (albedo 0.5, emission 0.5) $L = \sum_{j<k} 0.5^j = 1 - 0.5^k$.

@@ -142,6 +142,7 @@ class Accumulator:
         self.size: tuple[int, int] = (0, 0)
         self.pairs: list[tuple[moderngl.Texture, moderngl.Texture, moderngl.Framebuffer]] = []
         self.front = self.count = self.row = self.traced = 0
+        self.asked = self.target = 0  # the spp asked for last, the count it is traced to (demo.estimate)
         self.key: Any = None
         self.seconds = self.row_rate = 0.0
 

@@ -78,13 +78,15 @@ def _side(n: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 def pdf_area(tr: SceneTracer, xa: np.ndarray, xb: np.ndarray, nb: np.ndarray, mb: np.ndarray, xc: np.ndarray,
              nc: np.ndarray) -> np.ndarray:
-    """The area density of ``x_c`` sampled at ``x_b`` coming from ``x_a``: ``p_ω(ω_i) |cos θ_c| / |x_c − x_b|²``."""
+    """The area density of ``x_c`` sampled at ``x_b`` coming from ``x_a``: ``p_ω(ω_i) |cos θ_c| / |x_c − x_b|²``;
+    1 where ``x_b`` is a mirror (a delta: its stand-in, the same on every strategy that can make the path)."""
     wo = xa - xb
     wo /= np.linalg.norm(wo, axis=1, keepdims=True)
     d = xc - xb
     d2 = dot(d, d)
     wi = d / np.sqrt(d2)[:, None]
-    return tr.brdf_pdf(mb, _side(nb, wo), wo, wi) * np.abs(dot(nc, wi)) / d2
+    p = tr.brdf_pdf(mb, _side(nb, wo), wo, wi) * np.abs(dot(nc, wi)) / d2
+    return np.where(tr.s["kind"][mb] == MIRROR, 1.0, p)
 
 
 def path_pdfs(tr: SceneTracer, xp: np.ndarray, xn: np.ndarray, xm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -106,12 +108,22 @@ def path_pdfs(tr: SceneTracer, xp: np.ndarray, xn: np.ndarray, xm: np.ndarray) -
     return pl, pe
 
 
-def mis_weights(pl: np.ndarray, pe: np.ndarray, s_max: int, heuristic: str) -> np.ndarray:
+def mis_weights(pl: np.ndarray, pe: np.ndarray, s_max: int, heuristic: str, delta: np.ndarray | None = None
+                ) -> np.ndarray:
     """``w_i (m, top + 1)`` of every strategy ``i ≤ top = min(k − 1, s_max)`` for paths with densities
-    ``pl, pe (m, k)``: ``p_i = Π_{j<i} p_L · Π_{j≥i} p_E``, ``w_i = p_i^β / Σ p^β`` (rows sum to 1)."""
+    ``pl, pe (m, k)``: ``p_i = Π_{j<i} p_L · Π_{j≥i} p_E``, ``w_i = p_i^β / Σ p^β`` (rows sum to 1).
+    ``delta (m, k)``: the mirror vertices. A strategy whose connection ``x_{i−1} x_i`` ends on one has
+    ``p_i = 0``; every other one samples the vertex after the mirror by the same delta (its density 1 in
+    ``pl``/``pe``, from :func:`pdf_area`), which cancels in the ratios (Veach 10.3.5)."""
     k = pl.shape[1]
     top = min(k - 1, int(s_max))
     p = np.stack([np.prod(np.where(np.arange(k) < i, pl, pe), axis=1) for i in range(top + 1)], axis=1)
+    if delta is not None:
+        d = np.asarray(delta, dtype=bool)
+        ends = np.zeros((len(d), top + 1), dtype=bool)
+        ends[:, 1:] |= d[:, :top]
+        ends |= d[:, :top + 1]
+        p = np.where(ends, 0.0, p)
     if heuristic == "uniform":
         q = (p > 0).astype(np.float64)
     else:
@@ -184,7 +196,7 @@ class Bdpt:
             if first is not None:  # s = 1: the fresh light point
                 xp[:, 0], xn[:, 0] = first
             pl, pe = path_pdfs(tr, xp, xn[:, :k], xm[:, :k])
-            w = mis_weights(pl, pe, self.s_max, self.p["heuristic"])[:, s]
+            w = mis_weights(pl, pe, self.s_max, self.p["heuristic"], tr.s["kind"][xm[:, :k]] == MIRROR)[:, s]
             out[(s, c + 1)][0][rows] += contrib * w[:, None]
             out[(s, c + 1)][1][rows] += contrib
 

@@ -33,4 +33,19 @@ STORIES = {
         Step("The published Cornell box: here the light faces down and BDPT and path tracing do about as well.",
              {"scene": "cornell", "view": "compare", "spp": 16}),
     )),
+    "caustic": Story("A caustic, and equal time", (
+        Step("The light faces a mirror tray that throws it onto the ceiling (a caustic, L S D); the room below is "
+             "lit only by that (L S D D E). The path tracer can reach the light only by hitting it through the "
+             "mirror: the room is fireflies.", {"scene": "caustic", "view": "image", "estimator": "path",
+                                                "spp": 16}),
+        Step("BDPT at the same N: the light subpath bounces off the mirror to the ceiling, and s = 3, t = 2 "
+             "connects that vertex to the camera's first one — the room is smooth. The ceiling itself stays "
+             "grainy in both: its paths have one camera vertex after the mirror, so only s = 0 (or light tracing, "
+             "t = 1, not traced here) reaches them.", {"scene": "caustic", "view": "compare", "spp": 16}),
+        Step("Equal time: a BDPT sample costs about r = 2 path-tracing samples (measured in the window; a fixed, "
+             "measured r in pictures), so the path tracer gets N·r samples — and is still noisier in the room.",
+             {"scene": "caustic", "view": "compare", "compare_at": "time", "spp": 16}),
+        Step("Equal time in the room lit from the ceiling patch.",
+             {"view": "compare", "compare_at": "time", "spp": 16}),
+    )),
 }

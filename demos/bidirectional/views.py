@@ -4,7 +4,8 @@
 - ``strategies``: one sub-view per strategy ``(s, t)`` (Veach's thesis, figure 10.3): rows by the number
   of scene vertices ``k = s + t − 1``, columns by ``s``; each traced on its own with ``u_only = (s, t)``,
   weighted (the cells sum to the image) or not (each cell alone estimates all paths of its ``k``);
-- ``compare``: the path tracer (``s ≤ 1``: NEE + MIS) and BDPT side by side at the same samples per pixel.
+- ``compare``: the path tracer (``s ≤ 1``: NEE + MIS) and BDPT side by side at the same samples per pixel, or
+  (``compare_at = time``) the path tracer at the samples BDPT's time buys (``demo.BidirectionalDemo.targets``).
 """
 
 from __future__ import annotations

@@ -12,7 +12,9 @@
 // heuristic, 1: the balance heuristic; uniform: 1 / #{p_i > 0}), with p_i the area density of the whole
 // path when its first i vertices come from the light, computed as ratios p_{i+1} / p_i = pl[i] / pe[i] from
 // densities stored with each subpath vertex (Veach 10.2; pbrt's MISWeight) — the CPU reference evaluates
-// the products themselves. u_s_max = 1 is path tracing with NEE and MIS.
+// the products themselves. u_s_max = 1 is path tracing with NEE and MIS. A mirror vertex is a delta: the
+// strategies whose connection ends on it are skipped (p_i = 0), and the density of the vertex it sends a
+// subpath to is 1 on every other strategy (the same delta cancels in the ratios; Veach 10.3.5, pbrt).
 #include "path_tracing/scene.glsl"
 #include "path_tracing/material.glsl"
 #include "path_tracing/random.glsl"
@@ -40,13 +42,14 @@ vec3 cp[MAXV]; vec3 cn[MAXV]; int cm[MAXV]; vec3 cb[MAXV]; vec3 ce[MAXV]; // the
 // Area densities of each subpath vertex: made from its own side (lpl, cpe) and from the other (lpe, cpl:
 // known once the next two vertices are); on the whole path x_0 .. x_{k-1} they become pl[j] and pe[j].
 float lpl[MAXV]; float lpe[MAXV]; float cpe[MAXV]; float cpl[MAXV];
-float pl[MAXV]; float pe[MAXV];
+float pl[MAXV]; float pe[MAXV]; bool pd[MAXV];  // pd[j]: x_j is a mirror
 
 vec3 side(vec3 n, vec3 w) { return dot(n, w) > 0.0 ? n : -n; }
 
 // The area density of `to` (normal nt) when it is sampled at `at` (normal na, material m) coming from
-// `from`: p_w(w_i) |cos theta_to| / |to - at|^2.
+// `from`: p_w(w_i) |cos theta_to| / |to - at|^2; 1 when `at` is a mirror (the delta's stand-in).
 float pdf_to(vec3 from, vec3 at, vec3 na, int m, vec3 to, vec3 nt) {
+    if (u_kind[m] == MIRROR) return 1.0;
     vec3 wo = normalize(from - at);
     vec3 d = to - at;
     float d2 = dot(d, d);
@@ -66,8 +69,8 @@ float pdf_emit(vec3 y, vec3 ny, vec3 to, vec3 nt) {
 // four around the connection (pl[s], pl[s+1], pe[s-1], pe[s-2]).
 void fill(int s, int c) {
     int k = s + c;
-    for (int j = 0; j < s; ++j) { pl[j] = lpl[j]; pe[j] = lpe[j]; }
-    for (int j = s; j < k; ++j) { pe[j] = cpe[k - j]; pl[j] = cpl[k - j]; }
+    for (int j = 0; j < s; ++j) { pl[j] = lpl[j]; pe[j] = lpe[j]; pd[j] = j > 0 && u_kind[lm[j]] == MIRROR; }
+    for (int j = s; j < k; ++j) { pe[j] = cpe[k - j]; pl[j] = cpl[k - j]; pd[j] = u_kind[cm[k - j]] == MIRROR; }
 }
 
 // The MIS weight of strategy s on a path of k vertices: 1 / sum_i (p_i / p_s)^b over i <= min(k-1, u_s_max),
@@ -79,11 +82,13 @@ float mis_weight(int s, int k) {
     float up = 1.0;     // p_i / p_s for i > s: more vertices from the light
     for (int i = s + 1; i <= top; ++i) {
         up = min(up * pl[i - 1] / pe[i - 1], 1e15);
+        if (pd[i - 1] || pd[i]) continue;                              // a connection on a mirror
         sum += u_heuristic == 2 ? (up > 0.0 ? 1.0 : 0.0) : pow(up, b);
     }
     float down = 1.0;   // p_i / p_s for i < s: fewer
     for (int i = s - 1; i >= 0; --i) {
         down = min(down * pe[i] / pl[i], 1e15);
+        if ((i > 0 && pd[i - 1]) || pd[i]) continue;
         sum += u_heuristic == 2 ? (down > 0.0 ? 1.0 : 0.0) : pow(down, b);
     }
     return 1.0 / sum;
