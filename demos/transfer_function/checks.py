@@ -113,6 +113,11 @@ CHECKS: tuple[Check, ...] = (
           "(early termination ending both walks); measured: 1 pixel in 9216 differs by one cell, where the ray "
           "grazes a cell's edge, so 99 % must agree while a wrong step or exit moves most rays",
           params=FROG_CHECK | {"resolution": 64, "tf_preset": "frog_skeleton"}, size=CHECK_SIZE, what="labels"),
+    Check("gpu_skipped_cells_with_skipping_off", "gpu_skipped_cells", _cpu_skipped_cells, Agreement(0.99),
+          "with skipping off the heat view still shows the cells a skipping ray would jump (the walk runs for "
+          "the view, the image takes every sample): the same counts as the numpy walk, as above",
+          params=FROG_CHECK | {"resolution": 64, "tf_preset": "frog_skeleton", "skipping": False}, size=CHECK_SIZE,
+          what="labels"),
     Check("frog_pre_differs_from_post", "gpu_image", _cpu_post, Differs(8 / 255, 0.10),
           "teaching point: post-interpolative classification of labels paints false tissues on every "
           "boundary; the GPU's pre-interpolative frog differs from the post-interpolative reference by "

@@ -42,5 +42,6 @@ class GpuSides:
         return float(np.max(np.abs(to_uint8(on).astype(int) - to_uint8(off).astype(int)))) / 255.0
 
     def gpu_skipped_cells(self, run: CheckRun) -> np.ndarray:
-        """How many empty macro cells each pixel's ray skipped, ``(h, w)`` int64."""
-        return np.rint(self._raw(run, RAW_SKIPPED, True)[..., 0]).astype(np.int64)
+        """How many empty macro cells each pixel's ray skipped (with the values' ``skipping``: the heat view
+        walks the cells either way), ``(h, w)`` int64."""
+        return np.rint(self._raw(run, RAW_SKIPPED, bool(run.values.skipping))[..., 0]).astype(np.int64)
