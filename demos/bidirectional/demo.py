@@ -211,9 +211,8 @@ class BidirectionalDemo(Demo):
             title = {"furnace": "The furnace: L = 1 − 0.5^k", "cornell": "The Cornell box",
                      "caustic": "A mirror tray under the light: a caustic on the ceiling"}.get(
                 v.scene, "Light facing the ceiling: indirect light") + ", " + est
-        px = _fit(labels, rect, title, 1.0)
-        if px:
-            labels.text(rect, title, rect[2] / 2, 3, px, anchor="tc")
+        title, px = _fit(labels, rect, title, 1.0)
+        labels.text(rect, title, rect[2] / 2, 3, px, anchor="tc")
         sub = ""
         if v.view == "compare" and acc.count:
             sub = f"relative RMSE ≈ {rmse_estimate(acc.read()):.3f}"
@@ -226,9 +225,9 @@ class BidirectionalDemo(Demo):
         elif v.scene == "furnace" and acc.count and slot.only == (-1, -1):
             sub = f"mean L = {float(acc.read()['image'].mean()):.4f} (1 − 0.5^{v.max_length} = " \
                   f"{1 - 0.5 ** v.max_length:.4f})"
-        px2 = _fit(labels, rect, sub, 0.85) if sub else None
-        if px2:
-            labels.text(rect, sub, rect[2] / 2, 5 + labels.size(title, px or px2)[1], px2, anchor="tc")
+        if sub:
+            sub, px2 = _fit(labels, rect, sub, 0.85)
+            labels.text(rect, sub, rect[2] / 2, 5 + labels.size(title, px)[1], px2, anchor="tc")
 
     def _footer(self, labels: Labels, rect: tuple[int, int, int, int], accs: list[Accumulator]) -> None:
         v = self.values
@@ -242,11 +241,12 @@ class BidirectionalDemo(Demo):
             (f", cells × {v.cell_gain:g}" if v.view == "strategies" else "") + \
             (", unweighted C(s,t)" if v.view == "strategies" and not v.weighted else "") + \
             f" · traced {accs[0].size[0]}×{accs[0].size[1]}" + (" each" if len(accs) > 1 else "")
-        px = _fit(labels, rect, detail, 0.85) or labels.px(rect, 0.85)
+        detail, px = _fit(labels, rect, detail, 0.85)
+        line, _ = labels.fit(line, px, rect[2] - 12, 1.0)
         if v.view == "strategies":  # in the grid's empty top-right corner (rows k, columns s < k)
             title = "Strategies (s, t): rows k = s + t − 1 vertices, columns s light vertices" + \
                 ("" if v.weighted else " — unweighted")
-            tpx = _fit(labels, (0, 0, rect[2] // 2, rect[3]), title, 1.0) or px
+            title, tpx = _fit(labels, (0, 0, rect[2] // 2, rect[3]), title, 1.0)
             labels.text(rect, title, rect[2] - 6, 6, tpx, anchor="tr")
             y = 8 + labels.size(title, tpx)[1]
             labels.text(rect, line, rect[2] - 6, y, px, anchor="tr")
@@ -270,14 +270,10 @@ class BidirectionalDemo(Demo):
         return out
 
 
-def _fit(labels: Labels, rect: tuple[int, int, int, int], text: str, k: float) -> int | None:
-    """The text size (``k`` × the view's, shrunk down to 7 px) at which ``text`` fits ``rect``'s width."""
-    px = labels.px(rect, k)
-    while px >= 7:
-        if labels.size(text, px)[0] <= rect[2] - 8:
-            return px
-        px = int(px * 0.85)
-    return None
+def _fit(labels: Labels, rect: tuple[int, int, int, int], text: str, k: float) -> tuple[str, int]:
+    """``text`` and its size (``k`` × the view's, shrunk to 0.6× at most, then shortened with "…") to fit
+    ``rect``'s width (:meth:`viewer.labels.Labels.fit`)."""
+    return labels.fit(text, labels.px(rect, k), rect[2] - 8, 0.6)
 
 
 DEMO = BidirectionalDemo
