@@ -208,6 +208,11 @@ CHECKS: tuple[Check, ...] = (
           f"each weighted strategy cell of k ≤ {K_CELLS}: its mean over the image, GPU minus CPU, is 0 within its "
           "standard error (z-tests, Šidák over cells and channels): the MIS weights themselves, not only their sum",
           params={"spp": 256, "render_scale": 1.0}, size=SMALL),
+    Check("strategies_vs_cpu_cornell", strategies_gpu, zeros_of_cells, MeanWithinCI(),
+          "as above in the Cornell box, whose light faces the room: paths that reach the light directly from the "
+          "first bounce (s = 0 against s = 1, next-event estimation) weigh each other there, which the indirectly "
+          "lit rooms never exercise",
+          params={"scene": "cornell", "spp": 256, "render_scale": 1.0}, size=SMALL),
     Check("strategies_sum", strategy_sum, image_view, MaxRelativeError(1e-4),
           "the weights w_{s,t} of a path sum to 1, so the strategy cells (the same samples) add up to the image; "
           "1e-4 of the brightest pixel covers float32 sums in another order", params={"spp": 16}, size=SMALL),
