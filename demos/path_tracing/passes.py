@@ -18,9 +18,9 @@ import numpy as np
 from demos.path_tracing.reference import ESTIMATORS
 from viewer.camera import OrbitCamera
 from viewer.gl import GLResources, Program
+from viewer.light_transport import scene_uniforms, triangle_texture_data  # the layout scene.glsl reads
 
 _TRI = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]], dtype="f4")
-MAX_MATERIALS, MAX_EMITTERS, MAX_GROUPS = 8, 128, 32
 PATHS_PER_DRAW = 1 << 19  # headless: paths in one draw call (llvmpipe has no watchdog; keep calls short)
 # llvmpipe (gallivm) silently ends any loop after 65535 iterations in one invocation: the triangle loop
 # runs (bounces + 1) times per path (twice with NEE) and the emitter search once per bounce, so a pass
@@ -32,38 +32,6 @@ def max_batch(triangles: int, emitters: int, max_bounces: int) -> int:
     """The most paths per pixel one pass may trace before llvmpipe's loop limiter cuts a loop short."""
     per_path = (int(max_bounces) + 1) * max(int(triangles), int(emitters), 1)
     return max(1, LOOP_LIMIT // per_path)
-
-
-def triangle_texture_data(scene: Mapping[str, np.ndarray]) -> np.ndarray:
-    """The scene's triangles as ``(m, 4, 4)`` float32 rows: ``p0 (w = material), e1, e2, n (w = area)``."""
-    c = np.asarray(scene["corners"], dtype=np.float64)
-    e1, e2 = c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]
-    cross = np.cross(e1, e2)
-    area = 0.5 * np.linalg.norm(cross, axis=1)
-    n = cross / np.maximum(2 * area, 1e-300)[:, None]
-    out = np.zeros((len(c), 4, 4), dtype=np.float32)
-    out[:, 0, :3], out[:, 0, 3] = c[:, 0], scene["material"]
-    out[:, 1, :3], out[:, 2, :3] = e1, e2
-    out[:, 3, :3], out[:, 3, 3] = n, area
-    return out
-
-
-def scene_uniforms(scene: Mapping[str, np.ndarray]) -> dict[str, Any]:
-    """The material table and the emitters (ids, area CDF, total area) as uniform arrays."""
-    areas = np.asarray(scene["areas"], dtype=np.float64)
-    if len(scene["kind"]) > MAX_MATERIALS or len(areas) > MAX_EMITTERS or len(scene["groups"]) > MAX_GROUPS:
-        raise ValueError("scene too large for the shader's uniform arrays")
-    cdf = np.cumsum(areas) / areas.sum()
-    cdf[-1] = 1.0
-    groups = np.asarray(scene["groups"], dtype=np.int64)
-    c = np.asarray(scene["corners"], dtype=np.float64)
-    lo = np.array([c[f:f + k].reshape(-1, 3).min(axis=0) for f, k in groups]) - 1e-4
-    hi = np.array([c[f:f + k].reshape(-1, 3).max(axis=0) for f, k in groups]) + 1e-4
-    return {"u_groups": groups.astype(np.int32), "u_group_lo": lo, "u_group_hi": hi, "u_group_count": len(groups),
-            "u_kind": np.asarray(scene["kind"], dtype=np.int32), "u_albedo": scene["albedo"], "u_ks": scene["ks"],
-            "u_gloss": scene["gloss"], "u_emission": scene["emission"],
-            "u_emitters": np.asarray(scene["emitters"], dtype=np.int32), "u_emit_cdf": cdf,
-            "u_emitter_count": len(areas), "u_emit_area": float(areas.sum())}
 
 
 def camera_uniforms(camera: OrbitCamera, size: tuple[int, int]) -> dict[str, Any]:

@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from viewer.light_transport import icosphere
+
 LAMBERT, MIRROR, GLOSSY = 0, 1, 2
 KINDS = {"lambert": LAMBERT, "mirror": MIRROR, "glossy": GLOSSY}
 MM = 0.001  # the published data is in millimetres; the scene is in metres
@@ -149,27 +151,6 @@ def cornell_box(floor: str = "lambert", tall_block: str = "lambert", ks: float =
             add(q, 2 * q.mean(axis=0) - centre, m)  # outward: away from the block's centre
     corners = np.concatenate(tris) * MM
     return _finish(corners, np.array(mats, dtype=np.int64), table, [(0, 12), (12, 10), (22, 10)])
-
-
-def icosphere(levels: int = 1, radius: float = 1.0) -> np.ndarray:
-    """A sphere of ``20 · 4^levels`` triangles ``(m, 3, 3)`` float64, wound with normals pointing **inward**."""
-    t = (1 + 5 ** 0.5) / 2
-    v = np.array([[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t], [0, -1, -t], [0, 1, -t],
-                  [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]], dtype=np.float64)
-    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6),
-         (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10),
-         (8, 6, 7), (9, 8, 1)]
-    tris = v[np.array(f)]
-    tris /= np.linalg.norm(tris, axis=-1, keepdims=True)
-    for _ in range(levels):
-        a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
-        ab, bc, ca = ((x + y) / np.linalg.norm(x + y, axis=-1, keepdims=True) for x, y in ((a, b), (b, c), (c, a)))
-        children = [np.stack(s, axis=1) for s in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))]
-        tris = np.stack(children, axis=1).reshape(-1, 3, 3)  # a face's four children stay together
-    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
-    outward = np.sum(n * tris[:, 0], axis=1) > 0
-    tris[outward] = tris[outward][:, [0, 2, 1]]
-    return tris * radius
 
 
 def furnace() -> dict[str, np.ndarray]:
