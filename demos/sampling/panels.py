@@ -75,7 +75,8 @@ class PanelDrawing:
     def _name(self, rect: Rect, panel: Rect, text: str, color=None) -> int:
         """A sub-view's name centred along its top, sized like the panel's words; its height."""
         px = self.labels.px(panel, 0.9)
-        self.labels.text(rect, text, rect[2] / 2, 2, px, color[:3] if color else DIM, "tc")
+        shown, size = self.labels.fit(text, px, rect[2] - 6)  # a narrow sub-view: smaller, then "…"
+        self.labels.text(rect, shown, rect[2] / 2, 2, size, color[:3] if color else DIM, "tc")
         return round(px * 1.3) + 2
 
     def _panel(self, frame: Frame, inner: Rect, fn) -> None:
