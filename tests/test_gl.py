@@ -164,7 +164,10 @@ def test_capture_returns_what_the_vertex_shader_wrote(ctx, tmp_path):
     prog = gl.program("c/x.vert", varyings=["out_v"])
     xs = np.array([0.0, 1.5, -2.0], dtype="f4")
     vao = gl.vertex_array(prog, [(gl.buffer(xs), "f", "in_x")])
+    target = Target(ctx, (4, 4))  # a complete framebuffer, as a check has (a surfaceless context has none)
+    target.use()
     out = capture(vao, vertices=3, components=2)
+    target.release()
     assert out.dtype == np.float64 and out.tolist() == [[0, 0], [1.5, 2.25], [-2, 4]]
     gl.release_all()
 
@@ -183,3 +186,65 @@ def test_reset_state_undoes_what_a_demo_left(ctx):
     assert (target.read() == [51, 102, 153]).all(), "the scissor was reset"
     target.release()
     assert ctx.point_size == 1.0
+
+
+POINT_VERT = "#version 330 core\nin vec2 in_pos;\nvoid main() { gl_Position = vec4(in_pos, 0, 1); gl_PointSize = 31.0; }\n"
+POINT_FRAG = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n"
+
+
+def _spill(ctx, restore) -> int:
+    """A clear with no rectangle and a 31 px point on the corner of a 40×30 view at (20, 20) in an 80×70
+    target, after a narrower clip was put back by ``restore``: how many pixels outside the view they
+    lit. (llvmpipe clips a wide point to the viewport, other drivers need not; a clear is never clipped
+    by the viewport, only by the scissor.)"""
+    from viewer.demo import Frame
+    from viewer.gl import clip
+
+    target = Target(ctx, (80, 70))
+    prog = ctx.program(vertex_shader=POINT_VERT, fragment_shader=POINT_FRAG)
+    vbo = ctx.buffer(np.array([0.9, 0.9], dtype="f4"))  # near the view's top-right corner
+    vao = ctx.vertex_array(prog, [(vbo, "2f", "in_pos")])
+    try:
+        target.fbo.use()
+        ctx.scissor = None
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0)
+        frame = Frame(ctx=ctx, target=target.fbo, size=(80, 70), viewport=(20, 20, 40, 30))
+        frame.use()
+        previous = clip(ctx, (30, 25, 10, 10))  # a demo's inset...
+        restore(ctx, previous)  # ...and the scissor put back after it
+        ctx.clear(0.2, 0.2, 0.2, 1.0)
+        ctx.enable_only(moderngl.PROGRAM_POINT_SIZE)
+        vao.render(moderngl.POINTS)
+        img = target.read()
+    finally:
+        ctx.enable_only(moderngl.NOTHING)
+        for obj in (vao, vbo, prog):
+            obj.release()
+        target.release()
+    outside = img.copy()
+    outside[70 - 50:70 - 20, 20:60] = 0  # rows top-first: the view is rows 20..49
+    return int((outside > 0).any(axis=-1).sum())
+
+
+def test_a_demo_cannot_draw_outside_its_view_once_clip_is_put_back(ctx):
+    """``Frame.use`` scissors to the view; ``clip`` narrows and hands back what to restore, so a wide
+    point on the view's edge stays inside. Putting ``None`` back instead (the old idiom) lets it
+    spill onto the window's panels: this is the failure the test is there to catch."""
+    assert _spill(ctx, lambda c, previous: setattr(c, "scissor", previous)) == 0
+    assert _spill(ctx, lambda c, previous: setattr(c, "scissor", None)) == 80 * 70 - 40 * 30
+
+
+def test_clip_intersects_with_the_current_scissor(ctx):
+    from viewer.gl import clip
+
+    target = Target(ctx, (50, 40))
+    try:
+        target.fbo.use()
+        ctx.scissor = (10, 10, 20, 20)
+        assert clip(ctx, (25, 0, 40, 15)) == (10, 10, 20, 20)
+        assert tuple(ctx.scissor) == (25, 10, 5, 5)
+        clip(ctx, (0, 30, 5, 5))  # disjoint: nothing may be drawn
+        assert tuple(ctx.scissor)[2:] == (0, 0)
+    finally:
+        ctx.scissor = None
+        target.release()

@@ -6,27 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from viewer.demo import Frame
-from viewer.gl import Target
 from viewer.registry import Registry
-from viewer.render import instantiate, render_image
+from viewer.render import instantiate, render_around_view, render_image
 
 DEMOS = Registry().all()
 VIEW = (160, 96)
-
-
-def _render_in_sub_view(ctx, demo, target_size, rect):
-    target = Target(ctx, target_size)
-    try:
-        frame = Frame(ctx=ctx, target=target.fbo, size=target_size, camera=demo.new_camera(), viewport=rect)
-        target.fbo.use()
-        ctx.viewport = (0, 0, *target_size)
-        target.fbo.clear(1.0, 0.0, 1.0, 1.0, depth=1.0)  # magenta: anything left of it was not drawn
-        frame.use()
-        demo.render(frame)
-        return target.read()
-    finally:
-        target.release()
 
 
 @pytest.mark.every_demo
@@ -35,11 +19,11 @@ def test_a_view_inside_a_larger_target_draws_the_same_picture(ctx, shaders, demo
     inst = instantiate(ctx, demo_cls, shaders)
     try:
         alone = render_image(ctx, inst.demo, VIEW)
-        x, y = 120, 40  # GL coordinates: from the bottom-left
-        big = _render_in_sub_view(ctx, inst.demo, (400, 200), (x, y, *VIEW))
+        x, y = 120, 40  # the view's offset: the target is VIEW + 2 * offset
+        big = render_around_view(ctx, inst.demo, VIEW, (x, y), labels=True, background=(1.0, 0.0, 1.0))
     finally:
         inst.release()
-    top = 200 - y - VIEW[1]
+    top = y
     inside = big[top:top + VIEW[1], x:x + VIEW[0]]
     diff = np.abs(inside.astype(int) - alone.astype(int)).max(axis=-1)
     assert (diff > 2).mean() < 0.002, f"{(diff > 2).mean():.3%} of the view differs from a render of its own"

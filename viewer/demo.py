@@ -13,7 +13,7 @@ import moderngl
 import numpy as np
 
 from viewer.camera import OrbitCamera
-from viewer.gl import GLResources
+from viewer.gl import GLResources, clip
 from viewer.params import Schema, Values
 
 if TYPE_CHECKING:
@@ -60,17 +60,18 @@ class Frame:
         return (self.viewport[2], self.viewport[3]) if self.viewport else self.size
 
     def use(self) -> None:
-        """Bind the target and set the viewport to this frame's area."""
+        """Bind the target and set the viewport and the scissor to this frame's area: a demo draws
+        inside its view only (it narrows the scissor with :func:`viewer.gl.clip`, never widens it)."""
         self.target.use()
-        self.ctx.viewport = self.viewport or (0, 0, *self.size)
+        self.ctx.viewport = self.ctx.scissor = self.rect
 
     def clear(self, rect: tuple[int, int, int, int], color: tuple[float, float, float]) -> None:
         """Clear ``rect`` (x, y, w, h; GL's bottom-left origin) of the target to ``color`` and depth 1,
         and leave the viewport there (panels, insets, side-by-side views)."""
         self.ctx.viewport = rect
-        self.ctx.scissor = rect
-        self.target.clear(*color, 1.0, depth=1.0, viewport=rect)
-        self.ctx.scissor = None
+        previous = clip(self.ctx, rect)
+        self.target.clear(*color, 1.0, depth=1.0, viewport=self.ctx.scissor)
+        self.ctx.scissor = previous
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,22 @@ def reset_state(ctx: moderngl.Context) -> None:
     ctx.scissor = None
 
 
+def clip(ctx: moderngl.Context, rect: Sequence[int]) -> tuple[int, int, int, int]:
+    """Scissor the bound framebuffer to ``rect`` ∩ its current scissor and return the scissor it had.
+
+    Put it back with ``ctx.scissor = previous`` (not ``None``): :meth:`viewer.demo.Frame.use`
+    scissors the target to the demo's view, and nothing a demo draws (a wide point near the edge,
+    a clear) may land outside it: the window keeps the panels' pixels between frames.
+    """
+    previous = tuple(ctx.scissor)
+    px, py, pw, ph = previous
+    x, y, w, h = (int(c) for c in rect)
+    x0, y0 = max(x, px), max(y, py)
+    x1, y1 = min(x + w, px + pw), min(y + h, py + ph)
+    ctx.scissor = (x0, y0, max(x1 - x0, 0), max(y1 - y0, 0))
+    return previous  # type: ignore[return-value]
+
+
 def home_framebuffer(ctx: moderngl.Context) -> moderngl.Framebuffer:
     """The framebuffer to fall back to when a bound one is released.
 

@@ -51,9 +51,9 @@ def render_frame(ctx: moderngl.Context, demo: Demo, target: Target, time: float 
     """
     frame = Frame(ctx=ctx, target=target.fbo, size=target.size, time=time,
                   camera=camera if camera is not None else demo.new_camera(), scale=scale, labels=labels)
+    reset_state(ctx)
     frame.use()
     target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-    reset_state(ctx)
     demo.render(frame)
     return target.read()
 
@@ -77,15 +77,26 @@ def render_in_view(ctx: moderngl.Context, demo: Demo, size: tuple[int, int], off
     offset also moves the 2×2 quads that ``dFdx``/``dFdy`` pair pixels into. The checks of the
     displayed path (issue 11) all draw through here."""
     (ox, oy), (w, h) = offset, size
+    whole = render_around_view(ctx, demo, size, offset, camera, labels)
+    return np.ascontiguousarray(whole[oy:oy + h, ox:ox + w])
+
+
+def render_around_view(ctx: moderngl.Context, demo: Demo, size: tuple[int, int], offset: tuple[int, int],
+                       camera: OrbitCamera | None = None, labels: bool = False,
+                       background: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+    """:func:`render_in_view`'s whole framebuffer, ``offset`` pixels of ``background`` around the view
+    (``(h + 2 oy, w + 2 ox, 3)`` uint8, top row first): what a demo drew outside its view shows there."""
+    (ox, oy), (w, h) = offset, size
     target = Target(ctx, (w + 2 * ox, h + 2 * oy))
     try:
         frame = Frame(ctx=ctx, target=target.fbo, size=target.size, labels=labels, viewport=(ox, oy, w, h),
                       camera=camera if camera is not None else demo.new_camera())
         target.fbo.use()
-        target.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        frame.use()
+        ctx.scissor = None
+        target.fbo.clear(*background, 1.0, depth=1.0)
         reset_state(ctx)
+        frame.use()
         demo.render(frame)
-        return read_framebuffer(target.fbo, (ox, oy, w, h))
+        return read_framebuffer(target.fbo, (0, 0, *target.size))
     finally:
         target.release()

@@ -27,6 +27,7 @@ from demos.bidirectional.stories import STORIES
 from demos.bidirectional.views import FRAME_BUDGET, VIEWS, Slot, layout, slots
 from viewer.camera import OrbitCamera
 from viewer.demo import Demo, Frame
+from viewer.gl import clip
 from viewer.labels import DIM, Labels
 from viewer.light_transport import CAMERA_DEFAULTS, build_room
 from viewer.params import Bool, Choice, Float, Int, Schema, Values
@@ -194,10 +195,10 @@ class BidirectionalDemo(Demo):
         self.display_vao.render(moderngl.TRIANGLES)
         if acc.row > 0:  # the rows of the pass in progress are newer
             top = round(rect[3] * acc.row / acc.size[1])
-            ctx.scissor = (rect[0], rect[1] + rect[3] - top, rect[2], top)
+            previous = clip(ctx, (rect[0], rect[1] + rect[3] - top, rect[2], top))
             acc.pending_texture.use(0)
             self.display_vao.render(moderngl.TRIANGLES)
-            ctx.scissor = None
+            ctx.scissor = previous
 
     def _title(self, labels: Labels, rect: tuple[int, int, int, int], slot: Slot, acc: Accumulator) -> None:
         v = self.values

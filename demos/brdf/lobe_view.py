@@ -14,7 +14,7 @@ from demos.brdf.passes import material_uniforms
 from demos.brdf.reference import Material, direction, evaluate, mirror_direction
 from viewer.demo import Frame
 from viewer.draw import ThickLines, ortho_2d
-from viewer.gl import GLResources, capture
+from viewer.gl import GLResources, capture, clip
 
 LOBE_RES = (64, 128)  # θ rows × φ columns of the hemisphere mesh
 SLICE_N = 361
@@ -137,7 +137,7 @@ class LobeView:
         ctx = self.gl.ctx
         frame.clear(rect, PANEL[:3])
         ctx.viewport = rect
-        ctx.scissor = rect
+        previous = clip(ctx, rect)
         cam = frame.camera
         mvp = cam.projection(rect[2] / max(rect[3], 1)) @ cam.view()
         vp = (rect[2], rect[3])
@@ -155,7 +155,7 @@ class LobeView:
             self.program.set(u_mvp=mvp, u_fmax=fmax, u_eye=tuple(float(c) for c in cam.eye), **u)
             self.vao.render(moderngl.TRIANGLES, vertices=self.n_index)
             ctx.disable(moderngl.DEPTH_TEST)
-        ctx.scissor = None
+        ctx.scissor = previous
         px = text_px(frame.rect[3], frame.scale)
 
         def at(p, text, color):

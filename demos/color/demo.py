@@ -50,7 +50,7 @@ from demos.color.scene import (
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Dots, ThickLines, ortho_2d
-from viewer.gl import capture
+from viewer.gl import capture, clip
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, ParamError, Points, Schema, Values, points_array
 
@@ -183,17 +183,20 @@ class ColorDemo(Demo):
         scale = h / 540
         self.lines.scale = self.dots.scale = scale
         xyz = spectra_xyz(v)
+        outer = tuple(ctx.scissor)
         try:
-            ctx.scissor = offset(L.diagram, x0, y0)
+            clip(ctx, offset(L.diagram, x0, y0))
             self._diagram(offset(L.diagram_plot, x0, y0), v, xyz)
-            ctx.scissor = offset(L.spectra, x0, y0)
+            ctx.scissor = outer
+            clip(ctx, offset(L.spectra, x0, y0))
             self._spectra(offset(L.spectra_plot, x0, y0), v)
-            ctx.scissor = offset(L.hdr, x0, y0)
+            ctx.scissor = outer
+            clip(ctx, offset(L.hdr, x0, y0))
             self.draw_hdr(offset(L.hdr_image, x0, y0), v)
-            ctx.scissor = None
+            ctx.scissor = outer
             self.annotate.draw(frame, L, v, {k: ref.xyz_to_xy(c) for k, c in xyz.items()})
         finally:
-            ctx.scissor = None
+            ctx.scissor = outer
             ctx.disable(moderngl.BLEND)
             ctx.viewport = frame.rect
 

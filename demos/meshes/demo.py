@@ -24,7 +24,7 @@ from demos.meshes.scene import split_rect
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Dots, ThickLines
-from viewer.gl import capture
+from viewer.gl import capture, clip
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Int, ParamError, Schema, Values
 
@@ -189,7 +189,7 @@ class MeshesDemo(Demo):
         rect = self.overlay.colorbar(frame, (x0 + mesh[0], y0 + h - mesh[1] - mesh[3], mesh[2], mesh[3]), view)
         mx, my, mw, mh = rect[0] - x0, y0 + h - rect[1] - rect[3], rect[2], rect[3]
         self.ctx.viewport = rect
-        self.ctx.scissor = rect
+        previous = clip(self.ctx, rect)
         vp = self.draw_surface(frame.camera, (mw, mh), offset=True)
         self.lines.scale = self.dots.scale = float(np.clip(mh / 540, 0.35, 2.0))
         self.ctx.enable(moderngl.BLEND)
@@ -201,7 +201,7 @@ class MeshesDemo(Demo):
         for pts, colors, size in view.points:
             self.dots.draw(vp, pts, colors, size)
         self.ctx.disable(moderngl.DEPTH_TEST)
-        self.ctx.scissor = None
+        self.ctx.scissor = previous
         self._pick = (vp, (mx, my, mw, mh))
         self._shown = ((w, h), (mx, my, mw, mh))  # the mesh rect drawn at this size (for explain)
         labels = []

@@ -30,6 +30,7 @@ from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame
 from viewer.draw import ThickLines
+from viewer.gl import clip
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Float, Int, Schema, Values
 
@@ -248,11 +249,11 @@ class PhotonMappingDemo(Demo):
         view, proj = cam.view(), cam.projection(area[2] / max(area[3], 1))
         unit = v.power / 2 ** v.photons_log2
         size_px = max(1.5, area[3] / 220.0) * max(frame.scale, 0.5)
-        self.ctx.scissor = area  # points and lines near the edge must not spill into the next view
+        previous = clip(self.ctx, area)  # points and lines near the edge must not spill into the next view
         self.passes.draw_photons(area, view, proj, unit, size_px, v.objects, v.sphere == "glass")
         if v.paths:
             self._draw_paths(recs[: v.paths], proj @ view, area, frame.scale)
-        self.ctx.scissor = None
+        self.ctx.scissor = previous
 
     def _draw_paths(self, recs: np.ndarray, mvp: np.ndarray, area: tuple, scale: float) -> None:
         segs, cols = [], []

@@ -18,6 +18,7 @@ from demos.sampling.chains import MetropolisGPU, bump_uniforms
 from demos.sampling.metropolis import RANGE_2D
 from viewer.demo import Frame
 from viewer.draw import ortho_2d
+from viewer.gl import clip
 from viewer.labels import DIM, NO_BOX, Rect
 
 PLOT_BG = (0.10, 0.11, 0.14)
@@ -126,13 +127,13 @@ class MetropolisDrawing:
         mvp = ortho_2d(-RANGE_2D, RANGE_2D, -RANGE_2D, RANGE_2D)
         self._mh_heat(lay["target2d"], 0)
         vp = self._use(lay["target2d"])
-        self.ctx.scissor = lay["target2d"]  # thick lines stay inside the square
+        previous = clip(self.ctx, lay["target2d"])  # thick lines stay inside the square
         path = two["trace"][: int(v.burn_in) + mv.PATH_STEPS + 1]
         b = min(int(v.burn_in), len(path) - 1)
         if b > 0:
             self.lines.draw(mvp, path[:b + 1], mv.BURNT, mv.TRACE_W, vp)
         self.lines.draw(mvp, path[b:], mv.TRACE, mv.TRACE_W, vp)
-        self.ctx.scissor = None
+        self.ctx.scissor = previous
         self._mh_heat(lay["hist2d"], 1)
         self._name(lay["half_target"], rect, "target f/Z, chain 0")
         self._name(lay["half_hist"], rect, "2D histogram")

@@ -9,7 +9,7 @@ import numpy as np
 from demos.texture_mapping.scene import uv_range
 from viewer.demo import Frame
 from viewer.draw import Dots, ThickLines, ortho_2d
-from viewer.gl import GLResources
+from viewer.gl import GLResources, clip
 from viewer.labels import Labels, tick_text
 from viewer.params import Values
 
@@ -67,7 +67,7 @@ class Inset:
         self.drawn = {"size": (w, h), "rect": (rect[0] - x0, rect[1] - y0, side, side),  # for explain
                       "panel": (panel[0] - x0, panel[1] - y0, panel[2], panel[3])}
         self.ctx.viewport = rect
-        self.ctx.scissor = rect  # projected vertices may fall outside the slide: keep them in the inset
+        previous = clip(self.ctx, rect)  # projected vertices may fall outside the slide: keep them in the inset
         mvp = ortho_2d(-pad, R + pad, -pad, R + pad)
         quad = np.array([[0, 0], [R, 0], [R, R], [0, 0], [R, R], [0, R]], dtype="f4")
         self.image_vbo.write(quad.tobytes())
@@ -86,7 +86,7 @@ class Inset:
         if values.show_probe and fp is not None:
             self.lines.draw(mvp, np.vstack([fp[1:], fp[1:2]]), (*PROBE, 1.0), 2.0, (side, side))
             self.dots.draw(mvp, fp[:1], (*PROBE, 1.0), 9.0)
-        self.ctx.scissor = None
+        self.ctx.scissor = previous
         text_rect = sized(panel, h)
         labels.title(text_rect, "texture space", subtitle)
         box_rect = (rect[0] + pad_px, rect[1] + pad_px, side - 2 * pad_px, side - 2 * pad_px)

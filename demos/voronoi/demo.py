@@ -55,6 +55,7 @@ from demos.voronoi.scene import (
 from viewer.check_run import CheckRun
 from viewer.demo import Demo, Frame, Updates
 from viewer.draw import Dots, Lines, ThickLines, ortho_2d
+from viewer.gl import clip
 from viewer.labels import Labels
 from viewer.params import Bool, Choice, Int, Points, Schema, Values, points_array
 
@@ -186,11 +187,12 @@ class VoronoiDemo(Demo):
             return (vx + r[0], vy + vh - r[1] - r[3], r[2], r[3])
 
         frame.use()
-        ctx.scissor = (vx, vy, vw, vh)
+        outer = clip(ctx, (vx, vy, vw, vh))
         frame.target.clear(*C_BACKGROUND, 1.0, depth=1.0, viewport=(vx, vy, vw, vh))
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         dom = gl_rect(square)
-        ctx.viewport = ctx.scissor = dom
+        ctx.viewport = dom
+        clip(ctx, dom)
         show_voronoi = v.show in ("both", "voronoi")
         show_delaunay = v.show in ("both", "delaunay")
         cells = show_voronoi and v.show_cells and len(st.kept_points) > 0
@@ -203,7 +205,7 @@ class VoronoiDemo(Demo):
         ctx.enable(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self._draw_domain(st, dom, cells, show_delaunay, show_voronoi)
-        ctx.scissor = None
+        ctx.scissor = outer
         self.labels.begin(frame).title(gl_rect(square_column(square)), *self._title())
         if panel is not None and v.show_plots:
             self.plots.draw(st, gl_rect(panel), self.current_step(), self.current_triangles())

@@ -11,6 +11,7 @@ import numpy as np
 
 from demos.voronoi.reference import SiteState, triangle_angles
 from viewer.draw import Dots, ThickLines, ortho_2d
+from viewer.gl import clip
 from viewer.labels import Labels, Rect, nice_ticks, text_px
 
 GREY, YELLOW, WHITE = (0.55, 0.57, 0.62, 1.0), (1.0, 0.85, 0.1, 1.0), (1.0, 1.0, 1.0, 0.9)
@@ -41,9 +42,10 @@ class Plots:
 
     def _panel(self, rect: Rect, xlim, ylim, yticks) -> tuple[Rect, np.ndarray]:
         """Clear the plot's rect, draw its horizontal grid lines; returns the curves' area and mvp."""
-        self.ctx.viewport = self.ctx.scissor = rect
-        self.ctx.clear(*PANEL, 1.0, viewport=rect)
-        self.ctx.scissor = None
+        self.ctx.viewport = rect
+        previous = clip(self.ctx, rect)
+        self.ctx.clear(*PANEL, 1.0, viewport=self.ctx.scissor)
+        self.ctx.scissor = previous
         area = plot_area(self.labels, rect)
         self.ctx.viewport = area
         mvp = ortho_2d(*xlim, *ylim)
