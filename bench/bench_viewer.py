@@ -245,8 +245,11 @@ def main() -> int:
             print(f"  module edit -> new frame (goal <= 300 ms):  {ms(lat)}")
 
             print(f"\n[frame time at 1280x720, projection demo; {args.frames} alternating frames each]")
+            kept0, full0 = app.panels.kept, app.panels.full
             full, bare = frame_times(app, args.frames)
             mf, mb = statistics.median(full), statistics.median(bare)
+            print(f"  UI pixels kept (viewer/ui/reuse.py, state {app.panels.state}): "
+                  f"{app.panels.kept - kept0} of {app.panels.kept - kept0 + app.panels.full - full0} frames")
             print(f"  full UI (panels, notes, menu):  {ms(full)}")
             print(f"  bare glfw + moderngl, no imgui: {ms(bare)}")
             print(f"  ratio full / bare: {mf / mb:.2f}; UI overhead {(mf - mb) * 1000:.1f} ms per frame (goal <= 5 ms)")

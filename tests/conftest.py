@@ -1,13 +1,16 @@
 """Shared fixtures: one headless GL context for the whole session (as moderngl's own suite does),
-and a check after every GL test that it left no GL error behind."""
+a check after every GL test that it left no GL error behind, and the window (``env``, ``drv``)."""
 
 from __future__ import annotations
 
 import os
 import shutil
+import sys
+import uuid
 from pathlib import Path
 
 import pytest
+from window_harness import DATA, Driver, FakeClock, _EGLCurrent, _WindowCurrent
 
 from viewer.context import HeadlessContext, create_headless_context
 from viewer.paths import SHADER_ROOT
@@ -89,3 +92,51 @@ def xdisplay():
         proc.terminate()
         proc.wait(5)
         os.environ.pop("DISPLAY", None)
+
+
+# --- the window (tests/window_harness.py): one App per test module that asks for it -----------------
+@pytest.fixture(scope="module")
+def env(xdisplay, tmp_path_factory):
+    root = tmp_path_factory.mktemp("appdemos")
+    package = f"cglab_app_{uuid.uuid4().hex[:8]}"
+    shutil.copytree(DATA / "pkg", root / "pkgs" / package)  # own folder: see tests/test_reload.py
+    shutil.copytree(DATA / "shaders", root / "shaders")
+    sys.path.insert(0, str(root / "pkgs"))
+    from viewer.app import App, AppConfig
+    from viewer.ui.probe import ItemProbe
+
+    clock = FakeClock()
+    config = AppConfig(demo="tiny", size=(1280, 720), vsync=False, shots_dir=root / "shots",
+                       presets_dir=root / "presets", demo_package=package, shader_root=root / "shaders",
+                       clock=clock)
+    with _WindowCurrent() as guard:
+        app = App(config, probe=ItemProbe())
+        guard.app = app
+        drv = Driver(app)
+        drv.clock = clock
+        drv.frames(4)  # the catalogue of demos is read on the third frame
+    try:
+        yield drv, root
+    finally:
+        parked = _EGLCurrent().__enter__()
+        app.window.glfw.make_context_current(app.window.handle)
+        app.close()  # destroys the window and its context: nothing is current afterwards
+        parked.__exit__()
+        sys.path.remove(str(root / "pkgs"))
+        for name in [m for m in sys.modules if m.startswith(package)]:
+            del sys.modules[name]
+
+
+@pytest.fixture
+def drv(env):
+    d, _ = env
+    with _WindowCurrent(d.app):
+        app = d.app
+        if app.live.demo_id != "tiny":
+            app.switch("tiny")
+        app.hide_ui = False
+        app.reference.open = False
+        app.lecture.start(app.live, None)
+        app.live.replace_values(app.live.demo_cls.schema.defaults())
+        d.frames(2)
+        yield d

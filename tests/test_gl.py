@@ -188,7 +188,8 @@ def test_reset_state_undoes_what_a_demo_left(ctx):
     assert ctx.point_size == 1.0
 
 
-POINT_VERT = "#version 330 core\nin vec2 in_pos;\nvoid main() { gl_Position = vec4(in_pos, 0, 1); gl_PointSize = 31.0; }\n"
+POINT_VERT = ("#version 330 core\nin vec2 in_pos;\n"
+              "void main() { gl_Position = vec4(in_pos, 0, 1); gl_PointSize = 31.0; }\n")
 POINT_FRAG = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n"
 
 

@@ -128,6 +128,10 @@ class App(Chrome, Pacing):
 
         self.inspector = Inspector()
         self.budget = FrameBudget()
+        from viewer.context import renderer_family
+        from viewer.ui.reuse import PanelReuse
+
+        self.panels = PanelReuse(software=renderer_family(self.ctx) in ("llvmpipe", "softpipe"))
         self.recorder = Recorder(self.shots_dir)
         self.hide_ui = config.hide_ui
         self.show_help = False
@@ -220,8 +224,13 @@ class App(Chrome, Pacing):
         if not self._guarded("inspector", self._inspect_click, layout):
             self._guarded("mouse", self.view_input.update, layout, self.live)
         self._guarded("explain", self.inspector.update, self.live, layout.view_size(), in_frame=False)
-        self._render_view(layout)
-        self.window.render_ui()
+        draw_data = self.window.end_ui()
+        view = layout.view
+        kept = self.panels.decide(draw_data, (view.x, view.y, view.w, view.h), self._ui_generations(),
+                                  self.clock(), force=self._shot == "ui")
+        self._render_view(layout, kept.reuse)
+        self.window.draw_ui(draw_data, kept.overlay if kept.reuse else None)
+        self.panels.plant_marker(self.ctx, self.ctx.screen)
         if self._shot == "ui":
             self._take_shot(layout, with_ui=True)
         self.window.swap()
@@ -369,7 +378,13 @@ class App(Chrome, Pacing):
         self.ui.notify(f"saved {path}")
 
     # --- rendering ------------------------------------------------------------------------------------
-    def _render_view(self, layout: Any) -> None:
+    def _ui_generations(self) -> tuple[int, int]:
+        return self.window.formulas.generation, self.reference.generation
+
+    def _render_view(self, layout: Any, kept: bool = False) -> None:
+        """Clear and draw the demo's view; ``kept``: the panels' pixels from the last frame are still in
+        the back buffer and the UI is not drawn this frame (:mod:`viewer.ui.reuse`), so only the view
+        is cleared."""
         from viewer.demo import Frame
 
         ctx = self.ctx
@@ -379,8 +394,10 @@ class App(Chrome, Pacing):
         ctx.scissor = None
         ctx.viewport = (0, 0, *fb)
         bg = (0.0, 0.0, 0.0) if self.ui.high_contrast else (0.07, 0.075, 0.09)
-        screen.clear(*bg, 1.0, depth=1.0)
         vp = layout.view_viewport()
+        if not kept:
+            self.panels.check_marker(screen)
+        screen.clear(*bg, 1.0, depth=1.0, viewport=vp if kept else None)
         label_scale = self.ui.scale * (1.25 if self.ui.high_contrast else 1.0) * layout.fb_scale[1]
         budget = self.budget.choose(self.clock(), self.last_frame_ms)
         frame = Frame(ctx=ctx, target=screen, size=fb, time=self.clock() - self._t0, camera=self.live.camera,
@@ -400,7 +417,8 @@ class App(Chrome, Pacing):
         ctx.scissor = None
         screen.use()
         ctx.viewport = (0, 0, *fb)
-        self._clear_panels(layout)
+        if not kept:
+            self._clear_panels(layout)
         if self._shot == "view":
             self._take_shot(layout, with_ui=False)
         if self.recorder.wants_frame():

@@ -107,6 +107,10 @@ def read_framebuffer(fbo: moderngl.Framebuffer, viewport: tuple[int, int, int, i
     """
     x, y, w, h = viewport
     data = fbo.read(viewport=(x, y, w, h), components=components, dtype=dtype, alignment=1)
+    if fbo.glo == 0:  # moderngl selects GL_COLOR_ATTACHMENT0 as the window's read buffer: INVALID_OPERATION,
+        err = fbo.ctx.error  # and GL reads GL_BACK as before; drop that flag, report any other
+        if err not in ("GL_NO_ERROR", "GL_INVALID_OPERATION"):
+            log.warning("reading the window's pixels: %s", err)
     return np.frombuffer(data, dtype=_NUMPY_OF[dtype]).reshape(h, w, components)[::-1].copy()
 
 

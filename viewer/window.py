@@ -114,13 +114,28 @@ class Window:
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
 
-    def render_ui(self) -> None:
-        """Draw the UI built since :meth:`new_frame` over whatever is in the framebuffer. (Caching it as a
-        texture and compositing that was tried: on llvmpipe the composite costs as much as drawing
-        imgui's lists, 12.9 vs 13.3 ms a frame in bench/bench_viewer.py, so it is drawn directly.)"""
+    def end_ui(self) -> Any:
+        """End the UI frame built since :meth:`new_frame`; returns imgui's draw data (to draw, or to
+        compare with the last frame's: :mod:`viewer.ui.reuse`)."""
+        self.imgui.render()
+        return self.imgui.get_draw_data()
+
+    def draw_ui(self, draw_data: Any, lists: tuple[int, ...] | None = None) -> None:
+        """Draw the lists (``lists``: only these of them) over whatever is in the framebuffer. (Caching
+        them as a texture and compositing that was tried: on llvmpipe the composite costs as much as
+        drawing the lists; keeping the panels' pixels in the back buffer does not: viewer.ui.reuse.)"""
         imgui = self.imgui
-        imgui.render()
-        imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
+        if lists is not None:
+            if not lists:
+                return
+            part = imgui.ImDrawData()
+            part.valid = True
+            part.display_pos, part.display_size = draw_data.display_pos, draw_data.display_size
+            part.framebuffer_scale = draw_data.framebuffer_scale
+            for i in lists:
+                part.add_draw_list(draw_data.cmd_lists[i])
+            draw_data = part
+        imgui.backends.opengl3_render_draw_data(draw_data)
 
     def swap(self) -> None:
         self.glfw.swap_buffers(self.handle)

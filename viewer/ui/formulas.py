@@ -34,6 +34,7 @@ class FormulaImages:
         self._textures: dict[str, tuple[moderngl.Texture, tuple[float, float]]] = {}
         self.errors: dict[str, str] = {}  # tex -> message, for formulas the typesetter refused
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="cglab-typeset")
+        self.generation = 0  # counts texture uploads and releases: a GL name may come back with new pixels
 
     def _key(self, tex: str, size_px: float, color: str, display: bool) -> str:
         return hashlib.blake2b(f"{tex}|{size_px:.1f}|{color}|{display}".encode(), digest_size=10).hexdigest()
@@ -88,11 +89,13 @@ class FormulaImages:
         tex = self.ctx.texture((w, h), 4, np.ascontiguousarray(rgba).tobytes())  # row 0 = top = imgui's uv 0
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self._textures[key] = (tex, (float(w), float(h)))
+        self.generation += 1
 
     def release(self) -> None:
         for tex, _ in self._textures.values():
             tex.release()
         self._textures.clear()
+        self.generation += 1
 
     def close(self) -> None:
         self._pool.shutdown(wait=False, cancel_futures=True)

@@ -90,6 +90,7 @@ class ReferenceView:
         self.result: CheckResult | None = None
         self.evaluations = 0
         self._textures: list[moderngl.Texture] = []
+        self.generation = 0  # counts the pictures' uploads (the UI's draw lists do not show new pixels)
         self.labels = IMAGE_LABELS  # what the three pictures show
         self.heat_max = 0.0  # the largest error in the heat map
         self.heat_limit: float | None = None  # the error shown as white: the check's tolerance
@@ -201,6 +202,7 @@ class ReferenceView:
             tex = ctx.texture((img.shape[1], img.shape[0]), 3, img.tobytes(), alignment=1)
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._textures.append(tex)
+        self.generation += 1
 
     def _heat_bar(self, ui: UIContext) -> None:
         """The heat map's colour bar: black 0 → red → yellow → white at the tolerance."""

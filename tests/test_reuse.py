@@ -1,0 +1,100 @@
+"""viewer/ui/reuse.py: a frame that keeps the panels' pixels shows what a full redraw shows."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from viewer.gl import Target, read_framebuffer
+from viewer.ui.reuse import PanelReuse
+
+pytestmark = pytest.mark.timeout(90)
+
+
+def _window(app) -> np.ndarray:
+    """The whole window as last drawn (the back buffer still holds it: that is what reuse relies on)."""
+    return read_framebuffer(app.ctx.screen, (0, 0, *app.layout.fb_size))
+
+
+def _kept_then_full(drv) -> tuple[np.ndarray, np.ndarray, str]:
+    app = drv.app
+    assert app.panels.state == "on", "Xvfb + llvmpipe copies the back buffer on swap: the probe must pass"
+    drv.frames(3)
+    assert app.panels.last.reuse, f"a still UI keeps its pixels, not {app.panels.last.why!r}"
+    kept, why = _window(app), app.panels.last.why
+    app.panels.enabled = False
+    try:
+        drv.frames(1)
+        assert not app.panels.last.reuse
+        full = _window(app)
+    finally:
+        app.panels.enabled = True
+    return kept, full, why
+
+
+def test_a_frame_that_keeps_the_panels_equals_a_full_redraw(drv):
+    kept, full, _ = _kept_then_full(drv)
+    differ = np.abs(kept.astype(int) - full.astype(int)).max(axis=-1) > 0
+    assert differ.sum() <= 1, f"{differ.sum()} pixels differ (1 allowed: the probe's marker pixel)"
+
+
+def test_a_notice_over_the_view_is_drawn_on_each_kept_frame_without_piling_up(drv):
+    """The notice's list lies inside the view: it is drawn over the fresh view every frame (a
+    half-transparent window drawn twice over the same pixels would darken)."""
+    app = drv.app
+    app.ui.notify("saved /tmp/x.png")
+    drv.frames(2)
+    kept, full, _ = _kept_then_full(drv)
+    assert app.panels.last.why != "across the view's edge"
+    differ = np.abs(kept.astype(int) - full.astype(int)).max(axis=-1) > 0
+    assert differ.sum() <= 1
+    app.ui.notices.clear()
+
+
+def test_a_changed_panel_is_drawn_and_a_frozen_signature_would_show_stale_pixels(drv, monkeypatch):
+    """Change a slider's value: the panel's lists change, the frame is drawn in full. With the hash
+    frozen (a planted bug) the kept frame would still show the old number: the check above fails."""
+    import viewer.ui.reuse as reuse
+
+    app = drv.app
+    name = next(iter(app.live.values.keys()))
+    drv.frames(3)
+    assert app.panels.last.reuse
+    monkeypatch.setattr(reuse, "signature", lambda *a, **k: app.panels._signature)  # the planted bug
+    value = app.live.values[name]
+    app.live.set_values({name: _other(value)})
+    drv.frames(2)
+    assert app.panels.last.reuse  # frozen: kept although the panel changed
+    stale = _window(app)
+    monkeypatch.undo()
+    drv.frames(1)
+    assert not app.panels.last.reuse and app.panels.last.why == "ui changed"
+    fresh = _window(app)
+    assert (np.abs(stale.astype(int) - fresh.astype(int)).max(axis=-1) > 0).sum() > 20
+    app.live.set_values({name: value})
+
+
+def _other(value):
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, int | float):
+        return (0.9 if value < 0.5 else 0.1) if isinstance(value, float) else value + 1
+    raise AssertionError(f"the tiny demo's first parameter is {value!r}")
+
+
+def test_the_probe_turns_reuse_on_only_when_the_marker_survives(ctx):
+    target = Target(ctx, (8, 8))
+    try:
+        kept = PanelReuse(software=True)
+        for _ in range(3):  # an FBO keeps its pixels: as a copying swap does
+            kept.plant_marker(ctx, target.fbo)
+            kept.check_marker(target.fbo)
+        assert kept.state == "on"
+        flipped = PanelReuse(software=True)
+        flipped.plant_marker(ctx, target.fbo)
+        target.fbo.clear(0.0, 0.0, 0.0, 1.0)  # a swap that hands back another buffer
+        flipped.check_marker(target.fbo)
+        assert flipped.state == "off"
+        assert PanelReuse(software=False).state == "off"  # GPUs flip: never probed
+    finally:
+        target.release()
