@@ -12,12 +12,14 @@ Measures, on whatever machine runs it (starting a private Xvfb when there is no 
   (one constant each time) and the time from the write to the end of the first frame drawn
   with the new code is taken (median over ``--edits`` edits);
 - frame time of the projection demo at 1280×720 with the full UI against a bare glfw +
-  moderngl window drawing the same demo with no imgui at all; both windows live in this
-  process and their frames alternate, so load from other processes affects both alike;
+  moderngl window drawing the same demo with no imgui at all (over its whole window, and into
+  the app's view rectangle), with the UI still (its pixels kept) and redrawn every frame; both
+  windows live in this process and their frames alternate, so load from other processes
+  affects both alike;
 - peak memory (``resource.getrusage``) of this process and of the ``cglab`` children.
 
 Goals (from the issue): first frame ≤ 1.0 s, shader reload ≤ 100 ms median, module reload
-≤ 300 ms median, UI overhead ≤ 5 ms per frame at 720p on llvmpipe.
+≤ 300 ms median, UI overhead ≤ 5 ms per frame at 720p on llvmpipe; issue 16: full UI ÷ bare ≤ 1.25.
 """
 
 from __future__ import annotations
@@ -138,8 +140,10 @@ def edit_latency(app, path: Path, edits: int, kind: str) -> list[float]:
     return lat
 
 
-def frame_times(app, frames: int) -> tuple[list[float], list[float]]:
-    """Alternate frames of the full app and of a bare glfw + moderngl window drawing the same demo."""
+def frame_times(app, frames: int, in_view: bool = False) -> tuple[list[float], list[float]]:
+    """Alternate frames of the full app and of a bare glfw + moderngl window drawing the same demo:
+    over the whole window, or (``in_view``) into the app's view rectangle, the same pixels the app's
+    demo draws, so that the difference is the UI alone."""
     import glfw
     import moderngl
 
@@ -161,8 +165,9 @@ def frame_times(app, frames: int) -> tuple[list[float], list[float]]:
             fb = glfw.get_framebuffer_size(win)
             bare_ctx.screen.use()
             bare_ctx.screen.clear(0.07, 0.075, 0.09, 1.0, depth=1.0)
+            vp = app.layout.view_viewport() if in_view else None
             inst.demo.render(Frame(ctx=bare_ctx, target=bare_ctx.screen, size=fb, camera=camera,
-                                   time=time.perf_counter()))
+                                   time=time.perf_counter(), viewport=vp))
             glfw.swap_buffers(win)
             bare_ctx.screen.read(viewport=(0, 0, 1, 1))
             if i >= 10:
@@ -180,6 +185,26 @@ def frame_times(app, frames: int) -> tuple[list[float], list[float]]:
         glfw.destroy_window(win)
         glfw.make_context_current(app.window.handle)
     return full, bare
+
+
+def ui_frame_times(app, frames: int) -> None:
+    """The full app against the bare window: with the UI still (its pixels kept, viewer/ui/reuse.py),
+    and with the UI drawn every frame (what a frame costs while the user works the panels), the bare
+    window drawing the demo over the whole window and into the app's view rectangle."""
+    panels = app.panels
+    for enabled, what in ((True, "UI still (panels' pixels kept)"), (False, "UI drawn every frame")):
+        panels.enabled = enabled
+        for in_view in (False, True):
+            kept0, full0 = panels.kept, panels.full
+            full, bare = frame_times(app, frames, in_view)
+            mf, mb = statistics.median(full), statistics.median(bare)
+            where = "bare draws into the view's rectangle" if in_view else "bare draws over the whole window"
+            print(f"  {what}, {where}:")
+            print(f"    full UI (panels, notes, menu): {ms(full)}; kept {panels.kept - kept0} of "
+                  f"{panels.kept - kept0 + panels.full - full0} frames (probe: {panels.state})")
+            print(f"    bare glfw + moderngl:          {ms(bare)}")
+            print(f"    ratio full / bare: {mf / mb:.2f}; UI overhead {(mf - mb) * 1000:.1f} ms per frame")
+    panels.enabled = True
 
 
 def convergence(app, demo: str, orbit_frames: int = 20) -> tuple[float, float]:
@@ -244,15 +269,9 @@ def main() -> int:
             lat = edit_latency(app, module, args.edits, "module")
             print(f"  module edit -> new frame (goal <= 300 ms):  {ms(lat)}")
 
-            print(f"\n[frame time at 1280x720, projection demo; {args.frames} alternating frames each]")
-            kept0, full0 = app.panels.kept, app.panels.full
-            full, bare = frame_times(app, args.frames)
-            mf, mb = statistics.median(full), statistics.median(bare)
-            print(f"  UI pixels kept (viewer/ui/reuse.py, state {app.panels.state}): "
-                  f"{app.panels.kept - kept0} of {app.panels.kept - kept0 + app.panels.full - full0} frames")
-            print(f"  full UI (panels, notes, menu):  {ms(full)}")
-            print(f"  bare glfw + moderngl, no imgui: {ms(bare)}")
-            print(f"  ratio full / bare: {mf / mb:.2f}; UI overhead {(mf - mb) * 1000:.1f} ms per frame (goal <= 5 ms)")
+            print(f"\n[frame time at 1280x720, projection demo; {args.frames} alternating frames each]"
+                  " (goal: full / bare <= 1.25)")
+            ui_frame_times(app, args.frames)
             app.hide_ui = True
             hidden, bare2 = frame_times(app, max(args.frames // 2, 20))
             print(f"  panels hidden (lecture mode):   {ms(hidden)}  vs bare {ms(bare2)}")

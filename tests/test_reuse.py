@@ -98,3 +98,38 @@ def test_the_probe_turns_reuse_on_only_when_the_marker_survives(ctx):
         assert PanelReuse(software=False).state == "off"  # GPUs flip: never probed
     finally:
         target.release()
+
+
+def test_a_still_ui_is_not_built_again_until_input_or_a_change(drv, monkeypatch):
+    """No input and nothing the panels show changed: the frame skips imgui's frame and the panels'
+    Python (viewer/ui/pacing.py ``_ui_still``). A pointer move or a changed value builds it again."""
+    app = drv.app
+    builds = []
+    new_frame = app.window.new_frame
+    monkeypatch.setattr(app.window, "new_frame", lambda: (builds.append(1), new_frame())[1])
+    drv.frames(10)
+    assert len(builds) < 10, "a still UI was built on every frame"
+    assert (np.abs(_window(app).astype(int) - _full(drv).astype(int)).max(axis=-1) > 0).sum() <= 1
+    drv.frames(6)
+    builds.clear()
+    drv.io.add_mouse_pos_event(700.0, 300.0)
+    drv.frames(1)
+    assert builds, "input waiting for imgui must build the UI"
+    drv.frames(8)
+    builds.clear()
+    name = next(iter(app.live.values.keys()))
+    value = app.live.values[name]
+    app.live.set_values({name: _other(value)})
+    drv.frames(1)
+    assert builds, "a changed value must build the UI (its slider shows the number)"
+    app.live.set_values({name: value})
+
+
+def _full(drv) -> np.ndarray:
+    app = drv.app
+    app.panels.enabled = False
+    try:
+        drv.frames(1)
+        return _window(app)
+    finally:
+        app.panels.enabled = True

@@ -151,6 +151,9 @@ class App(Chrome, Pacing):
         self._t0 = self.clock()
         self._calm = 0  # frames drawn since anything changed (the window sleeps after CALM_FRAMES)
         self._last_state: tuple = ()
+        self._built_key: tuple = ()  # what the panels showed when the UI was last built (Pacing._ui_still)
+        self._built_at = 0.0
+        self._draw_data: Any = None
         self.hot = None
         self.layout = None
         try:
@@ -211,12 +214,25 @@ class App(Chrome, Pacing):
             self._stale_seen = stale  # another demo's file changed: re-read titles and sections
             self._guarded("catalog", self.catalog.refresh, in_frame=False)
         self._guarded("reference", self.reference.update, self.ctx, self.live, self.clock(), in_frame=False)
+        if self._ui_still():  # the panels' pixels are kept and nothing they show changed: the view only
+            self._render_view(self.layout, kept=True)
+            self.window.draw_ui(self._draw_data, self.panels.last.overlay)  # last build's lists are valid
+            self.panels.kept += 1
+        else:
+            self._build_and_draw()
+        self.window.swap()
+        self._note_activity(imgui.get_io())
+        self.frame_index += 1
+        self._frame_done(t0)
+
+    def _build_and_draw(self) -> None:
+        """Build the UI (imgui's frame), then draw the view and whatever of the UI must be drawn."""
         self.window.new_frame()
         if self.ui.probe is not None:
             self.ui.probe.new_frame()
         from viewer.ui.keys import pressed_actions, record_key_held
 
-        io = imgui.get_io()
+        io = self.imgui.get_io()
         for action in pressed_actions(io):
             self._guarded(f"key {action}", self.do, action)
         self._record_key(record_key_held(io))
@@ -224,7 +240,7 @@ class App(Chrome, Pacing):
         if not self._guarded("inspector", self._inspect_click, layout):
             self._guarded("mouse", self.view_input.update, layout, self.live)
         self._guarded("explain", self.inspector.update, self.live, layout.view_size(), in_frame=False)
-        draw_data = self.window.end_ui()
+        draw_data = self._draw_data = self.window.end_ui()
         view = layout.view
         kept = self.panels.decide(draw_data, (view.x, view.y, view.w, view.h), self._ui_generations(),
                                   self.clock(), force=self._shot == "ui")
@@ -233,9 +249,8 @@ class App(Chrome, Pacing):
         self.panels.plant_marker(self.ctx, self.ctx.screen)
         if self._shot == "ui":
             self._take_shot(layout, with_ui=True)
-        self.window.swap()
-        self._note_activity(io)
-        self.frame_index += 1
+
+    def _frame_done(self, t0: float) -> None:
         self.last_frame_ms = (time.perf_counter() - t0) * 1000
         self.frame_ms = self.last_frame_ms if self.frame_index == 1 else 0.9 * self.frame_ms + 0.1 * self.last_frame_ms
         now = self.clock()
@@ -378,9 +393,6 @@ class App(Chrome, Pacing):
         self.ui.notify(f"saved {path}")
 
     # --- rendering ------------------------------------------------------------------------------------
-    def _ui_generations(self) -> tuple[int, int]:
-        return self.window.formulas.generation, self.reference.generation
-
     def _render_view(self, layout: Any, kept: bool = False) -> None:
         """Clear and draw the demo's view; ``kept``: the panels' pixels from the last frame are still in
         the back buffer and the UI is not drawn this frame (:mod:`viewer.ui.reuse`), so only the view
@@ -425,23 +437,6 @@ class App(Chrome, Pacing):
             from viewer.ui.capture import read_pixels
 
             self.recorder.add(read_pixels(screen, vp))
-
-    def _clear_panels(self, layout: Any) -> None:
-        """Paint the sidebars' background (their imgui windows draw none), over any demo overdraw."""
-        if self.hide_ui:
-            return
-        ctx, fb = self.ctx, layout.fb_size
-        col = self.imgui.get_style().color_(self.imgui.Col_.window_bg)
-        sx, sy = layout.fb_scale
-        for rect in (layout.left, layout.right):
-            if rect is None:
-                continue
-            x0, x1 = round(rect.x * sx), round((rect.x + rect.w) * sx)
-            top, bottom = round(rect.y * sy), round((rect.y + rect.h) * sy)
-            vp = (x0, fb[1] - bottom, max(x1 - x0, 1), max(bottom - top, 1))
-            ctx.scissor = vp
-            ctx.screen.clear(col.x, col.y, col.z, 1.0, viewport=vp)
-        ctx.scissor = None
 
     # --- the UI ------------------------------------------------------------------------------------------
     def _draw_ui(self) -> Any:

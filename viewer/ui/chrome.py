@@ -208,6 +208,23 @@ class Chrome:
             else:
                 self.right_w = max(width / k, 160.0)
 
+    def _clear_panels(self, layout: Any) -> None:
+        """Paint the sidebars' background (their imgui windows draw none), over any demo overdraw."""
+        if self.hide_ui:
+            return
+        ctx, fb = self.ctx, layout.fb_size
+        col = self.imgui.get_style().color_(self.imgui.Col_.window_bg)
+        sx, sy = layout.fb_scale
+        for rect in (layout.left, layout.right):
+            if rect is None:
+                continue
+            x0, x1 = round(rect.x * sx), round((rect.x + rect.w) * sx)
+            top, bottom = round(rect.y * sy), round((rect.y + rect.h) * sy)
+            vp = (x0, fb[1] - bottom, max(x1 - x0, 1), max(bottom - top, 1))
+            ctx.scissor = vp
+            ctx.screen.clear(col.x, col.y, col.z, 1.0, viewport=vp)
+        ctx.scissor = None
+
     def _draw_notices(self, layout: Any) -> None:
         """Recent notices (screenshot saved, reload, preset errors) in the view's top-right corner."""
         imgui, ui = self.imgui, self.ui

@@ -14,6 +14,7 @@ from typing import Any
 
 CALM_FRAMES = 4  # frames drawn after the last activity before the window may sleep (imgui settles)
 IDLE_WAIT = 0.25  # s: how often a sleeping window wakes to look at the file watcher
+UI_REFRESH = 0.1  # s: a still UI is built again at least this often (the top bar, counters, notices' age)
 
 
 class Pacing:
@@ -51,10 +52,44 @@ class Pacing:
                 return True
         return False
 
+    def _ui_still(self) -> bool:
+        """Whether this frame may skip building the UI (imgui's frame, the panels' Python): its pixels
+        are being kept (:mod:`viewer.ui.reuse`), nothing waits in imgui's input queue (no key, click
+        or pointer move), no button is held, no text field is active, nothing the panels show has
+        changed (``_still_key``) and the last build is under :data:`UI_REFRESH` old."""
+        from imgui_bundle import imgui
+
+        key = self._still_key()
+        still = (self.panels.enabled and self.panels.last.reuse and self._calm >= CALM_FRAMES and key == self._built_key
+                 and time.perf_counter() - self._built_at < UI_REFRESH
+                 and imgui.get_current_context().input_events_queue.size() == 0)
+        if still:
+            io = imgui.get_io()
+            still = not io.want_text_input and not any(io.mouse_down[:3])
+        if not still:
+            self._built_key, self._built_at = key, time.perf_counter()
+        return still
+
+    def _state(self) -> tuple:
+        """What the user changed without moving the pointer: the demo, its values, a reload, the story."""
+        return (self.live.demo_id, self.live.generation, self.live.reload_generation, len(self.live.records),
+                self.hide_ui, self.ui.high_contrast, self.lecture.story, self.lecture.step)
+
+    def _ui_generations(self) -> tuple[int, int]:
+        """Counters of the textures the UI shows whose pixels change in place (formulas, F3's pictures)."""
+        return self.window.formulas.generation, self.reference.generation
+
+    def _still_key(self) -> tuple:
+        """What the panels show that may change without input to imgui."""
+        ui = self.ui
+        return (self._state(), len(ui.messages), len(ui.notices), self.ui_fault, self.live.fault, self.live.paused,
+                self._ui_generations(), self.window.fb_size, self.reference.open, self.reference.evaluations,
+                self.show_help, self.tab_request, self._shot, self.inspector.active, self.inspector.pin,
+                self.shown_frame_ms, self.recorder.active)
+
     def _note_activity(self, io: Any) -> None:
         """Count calm frames: none while the mouse moves or a button is down, or the state changed."""
-        state = (self.live.demo_id, self.live.generation, self.live.reload_generation, len(self.live.records),
-                 self.hide_ui, self.ui.high_contrast, self.lecture.story, self.lecture.step)
+        state = self._state()
         moving = io.mouse_delta.x != 0 or io.mouse_delta.y != 0 or any(io.mouse_down[:3])
         if moving or state[1:3] != self._last_state[1:3]:
             self.budget.input(self.clock())  # a drag or a changed value: coarse frames may follow
