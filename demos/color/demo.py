@@ -185,15 +185,12 @@ class ColorDemo(Demo):
         xyz = spectra_xyz(v)
         outer = tuple(ctx.scissor)
         try:
-            clip(ctx, offset(L.diagram, x0, y0))
-            self._diagram(offset(L.diagram_plot, x0, y0), v, xyz)
-            ctx.scissor = outer
-            clip(ctx, offset(L.spectra, x0, y0))
-            self._spectra(offset(L.spectra_plot, x0, y0), v)
-            ctx.scissor = outer
-            clip(ctx, offset(L.hdr, x0, y0))
-            self.draw_hdr(offset(L.hdr_image, x0, y0), v)
-            ctx.scissor = outer
+            for area, draw in ((L.diagram, lambda: self._diagram(offset(L.diagram_plot, x0, y0), v, xyz)),
+                               (L.spectra, lambda: self._spectra(offset(L.spectra_plot, x0, y0), v)),
+                               (L.hdr, lambda: self.draw_hdr(offset(L.hdr_image, x0, y0), v))):
+                clip(ctx, offset(area, x0, y0))  # each plot's lines stay in its panel
+                draw()
+                ctx.scissor = outer
             self.annotate.draw(frame, L, v, {k: ref.xyz_to_xy(c) for k, c in xyz.items()})
         finally:
             ctx.scissor = outer
