@@ -215,8 +215,7 @@ def convergence(app, demo: str, orbit_frames: int = 20) -> tuple[float, float]:
         app.step()
     orbit = []
     for _ in range(orbit_frames):
-        app.live.camera.orbit(1.5, 0.0)
-        app.budget.input(app.clock())
+        app.orbit_step()
         t = time.perf_counter()
         app.step()
         app.ctx.screen.read(viewport=(0, 0, 1, 1))

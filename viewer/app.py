@@ -271,9 +271,8 @@ class App(Chrome, Pacing):
             while not self.window.should_close:
                 if self.config.idle and self.config.frames is None and not self.busy() and not self.idle_step():
                     continue
-                if self.config.orbit:  # what a drag does: move the camera, say the user is interacting
-                    self.live.camera.orbit(1.5, 0.0)
-                    self.budget.input(self.clock())
+                if self.config.orbit:
+                    self.orbit_step()
                 self.step()
                 times.append(self.last_frame_ms)
                 scales.append(self.budget.scale)

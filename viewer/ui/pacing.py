@@ -87,6 +87,17 @@ class Pacing:
                 self.show_help, self.tab_request, self._shot, self.inspector.active, self.inspector.pin,
                 self.shown_frame_ms, self.recorder.active)
 
+    def orbit_step(self) -> None:
+        """What a drag does each frame (``--orbit``, the benchmarks): turn the camera, say the user is
+        interacting, and move imgui's pointer over the view as a real drag's events do (so the UI is
+        built every frame, as it is while a student drags)."""
+        self.live.camera.orbit(1.5, 0.0)
+        self.budget.input(self.clock())
+        layout = getattr(self, "layout", None)
+        if layout is not None:
+            v = layout.view
+            self.imgui.get_io().add_mouse_pos_event(v.x + v.w / 2 + self.frame_index % 2, v.y + v.h / 2)
+
     def _note_activity(self, io: Any) -> None:
         """Count calm frames: none while the mouse moves or a button is down, or the state changed."""
         state = self._state()

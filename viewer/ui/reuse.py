@@ -69,7 +69,7 @@ class PanelReuse:
         if not self.enabled or self.state != "on":
             return self._full("reuse off", None, now)
         inside, outside, across = classify(draw_data, view)
-        sig = signature(draw_data, outside, generations)
+        sig = signature(draw_data, outside, (*generations, *view))  # a moved view: its old pixels are stale
         why = ("forced" if force else "across the view's edge" if across
                else "ui changed" if sig is None or sig != self._signature
                else "refresh" if now - self._drawn_at > self.max_age_s else "kept")
