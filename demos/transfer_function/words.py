@@ -59,7 +59,9 @@ def editor_words(labels: Labels, rect: tuple[int, int, int, int], lay: EditorLay
                 yticks=())
     labels.axes(rect, plot, (lo, hi), (0.0, 1.0), "", "opacity α", xticks=(), yticks=(0.0, 0.5, 1.0))
     px = labels.px(rect, 0.85)
-    labels.text(rect, "transfer function", lay.panel[0] + lay.panel[2] - 6, lay.panel[1] + 4, px, DIM, "tr")
+    right = lay.panel[0] + lay.panel[2] - 6  # the name's right edge; "opacity α" ends left of it
+    title, tpx = labels.fit("transfer function", px, right - (lay.plot[0] + labels.size("opacity α", px)[0] + 8), 0.7)
+    labels.text(rect, title, right, lay.panel[1] + 4, tpx, DIM, "tr")
     if frog:
         tpx = int(np.clip(lay.plot[2] / 16 * 0.62, 7, labels.px(rect, 0.8)))
         names = {0: "air", **FROG_TISSUES}
