@@ -16,13 +16,18 @@ albedo (k, 3), ks, gloss, emission (k, 3)``), ``emitters (e,)`` (triangles with 
 their normal's side ``(p1 − p0) × (p2 − p0)``), their ``areas (e,)`` and ``groups (g, 2)`` (``(first,
 count)`` ranges of objects, whose bounding boxes the GPU tests first).
 
-Scenes (``build_room``): ``cornell``, the published Cornell box (corners in mm from the Cornell Program
-of Computer Graphics' data page, scaled to metres; Bitterli's reflectances and ``L_e = (17, 12, 4)``);
-``indirect``, the same room with its light turned to face the ceiling ``light_drop`` m under it, so
-everything but a patch of ceiling is lit only indirectly; ``caustic``, the published light ``light_drop`` m
-under the ceiling facing down into a mirror tray ``TRAY_GAP`` under it, which throws its light onto the
-ceiling (a caustic, ``L S D``) that lights the rest of the room (``L S D D E``); ``furnace``, an inward
-icosphere of albedo 0.5 emitting 0.5 (radiance exactly ``L = L_e/(1 − a) = 1``, pbrt-v4's furnace test).
+Scenes (``build_room``, ``cornell_room``): ``cornell``, the published Cornell box (corners in mm from the
+Cornell Program of Computer Graphics' data page, scaled to metres; Bitterli's reflectances and ``L_e = (17,
+12, 4)``); ``indirect``, the same room with its light turned to face the ceiling ``light_drop`` m under it,
+so everything but a patch of ceiling is lit only indirectly; ``caustic``, the published light
+``light_drop`` m under the ceiling facing down into a mirror tray ``TRAY_GAP`` under it, which throws its
+light onto the ceiling (a caustic, ``L S D``) that lights the rest of the room (``L S D D E``);
+``furnace``, an inward icosphere of albedo 0.5 emitting 0.5 (radiance exactly ``L = L_e/(1 − a) = 1``,
+pbrt-v4's furnace test). The demos' options are data: the floor's and the tall block's material rows and
+the light's size ``s`` (``L_e/s²``, the same power), so the path tracer's scenes are these rooms too.
+
+The CPU references share the camera (:func:`camera_of`, the published Cornell camera as an orbit
+camera; :func:`camera_rays`, one ray through a random point of each pixel).
 """
 
 from __future__ import annotations
@@ -32,14 +37,22 @@ from typing import Any
 
 import numpy as np
 
+from viewer.camera import OrbitCamera
+
 LAMBERT, MIRROR, GLOSSY = 0, 1, 2
+KINDS = {"lambert": LAMBERT, "mirror": MIRROR, "glossy": GLOSSY}
+Row = tuple[int, tuple[float, float, float], float, float, tuple[float, float, float]]  # kind, albedo, ks, gloss, L_e
 MM = 0.001
 LIGHT_LE = (17.0, 12.0, 4.0)
 WHITE, RED, GREEN = (0.725, 0.71, 0.68), (0.63, 0.065, 0.05), (0.14, 0.45, 0.091)
 LIGHT_ALBEDO = (0.78, 0.78, 0.78)
 FURNACE_ALBEDO = FURNACE_EMISSION = 0.5
 FURNACE_CENTRE, FURNACE_RADIUS = (0.278, 0.2744, 0.2796), 2.0
-CORNELL_FOV = float(np.degrees(2 * np.arctan(12.5 / 35.0)))  # 35 mm lens on a 25 mm film
+LIGHT_GAP = 0.5  # mm: the light hangs this far under the ceiling (the data puts it in the ceiling's plane)
+# The published camera, at (278, 273, −800) mm looking along +z, as an orbit camera: eye = target +
+# d (cos φ sin θ, sin φ, cos φ cos θ) with θ = 180°; 35 mm lens on a 25 mm film: fov 2 atan(12.5/35) = 39.31°.
+CORNELL_EYE = np.array([278.0, 273.0, -800.0]) * MM
+CORNELL_FOV = float(np.degrees(2 * np.arctan(12.5 / 35.0)))
 CAMERA_DEFAULTS: dict[str, Any] = {"yaw": 180.0, "pitch": 0.0, "distance": float(0.8 + 0.2796),
                                    "target": (0.278, 0.273, 0.2796), "fov": CORNELL_FOV, "near": 0.01, "far": 20.0}
 TRAY_GAP, TRAY_HALF, TRAY_KS = 0.04, (0.2, 0.18), 0.9  # the caustic scene's mirror tray (m) and its k_s
@@ -62,7 +75,7 @@ _TALL = [[(423, 330, 247), (265, 330, 296), (314, 330, 456), (472, 330, 406)],
          [(472, 0, 406), (472, 330, 406), (314, 330, 456), (314, 0, 456)],
          [(314, 0, 456), (314, 330, 456), (265, 330, 296), (265, 0, 296)],
          [(265, 0, 296), (265, 330, 296), (423, 330, 247), (423, 0, 247)]]
-_LIGHT_CENTRE = np.array([278.0, 548.8 - 0.5, 279.5])  # 0.5 mm under the ceiling
+_LIGHT_CENTRE = np.array([278.0, 548.8 - LIGHT_GAP, 279.5])
 _LIGHT_HALF = np.array([65.0, 0.0, 52.5])
 
 
@@ -89,17 +102,26 @@ def _finish(corners: np.ndarray, material: np.ndarray, rows: list[tuple], groups
             "groups": np.array(groups, dtype=np.int64).reshape(-1, 2)}
 
 
-def cornell_room(light: str = "ceiling", light_drop: float = 0.08, floor: str = "lambert", ks: float = 0.8,
-                 gloss: float = 60.0) -> dict[str, np.ndarray]:
+def cornell_room(light: str = "ceiling", light_drop: float = 0.08, floor: str | Row = "lambert", ks: float = 0.8,
+                 gloss: float = 60.0, *, tall_block: Row | None = None, light_size: float = 1.0
+                 ) -> dict[str, np.ndarray]:
     """The Cornell box; ``light = "ceiling"``: the published light facing down just under the ceiling;
     ``"up"``: the same light ``light_drop`` m under the ceiling, facing it (indirect light only below);
     ``"tray"``: the light ``light_drop`` m under the ceiling facing down, a mirror tray (``TRAY_HALF``,
     ``k_s = TRAY_KS``) ``TRAY_GAP`` under it: the room is lit through the mirror and the ceiling.
-    ``floor``: ``lambert`` or ``glossy`` (``ks``, Phong exponent ``gloss``)."""
+
+    ``floor``: ``lambert`` or ``glossy`` (``ks``, Phong exponent ``gloss``), or the floor's material row
+    (:data:`Row`); ``tall_block``: its material row (``None``: white, like the short block);
+    ``light_size``: the light's side lengths times ``s`` about its centre, ``L_e = (17, 12, 4)/s²`` (the
+    same power). Material rows: 0 white, 1 red, 2 green, 3 light, 4 floor, then the tall block's, the tray's."""
     inside = np.array([278.0, 274.4, 279.6])
-    floor_row = (GLOSSY, WHITE, ks, gloss, (0, 0, 0)) if floor == "glossy" else (LAMBERT, WHITE, 0.0, 1.0, (0, 0, 0))
+    if isinstance(floor, str):
+        floor = (GLOSSY, WHITE, ks, gloss, (0, 0, 0)) if floor == "glossy" else (LAMBERT, WHITE, 0.0, 1.0, (0, 0, 0))
+    le = tuple(float(x) / light_size ** 2 for x in LIGHT_LE)
     rows = [(LAMBERT, WHITE, 0.0, 1.0, (0, 0, 0)), (LAMBERT, RED, 0.0, 1.0, (0, 0, 0)),
-            (LAMBERT, GREEN, 0.0, 1.0, (0, 0, 0)), (LAMBERT, LIGHT_ALBEDO, 0.0, 1.0, LIGHT_LE), floor_row]
+            (LAMBERT, GREEN, 0.0, 1.0, (0, 0, 0)), (LAMBERT, LIGHT_ALBEDO, 0.0, 1.0, le), floor]
+    if tall_block is not None:
+        rows.append(tall_block)
     if light == "tray":
         rows.append((MIRROR, WHITE, TRAY_KS, 1.0, (0, 0, 0)))
     tris, mats = [], []
@@ -110,14 +132,15 @@ def cornell_room(light: str = "ceiling", light_drop: float = 0.08, floor: str = 
 
     for name, quad in _WALLS.items():
         add(quad, inside, {"floor": 4, "red": 1, "green": 2}.get(name, 0))
-    centre = _LIGHT_CENTRE - (0.0, 0.0 if light == "ceiling" else light_drop / MM - 0.5, 0.0)
+    centre = _LIGHT_CENTRE - (0.0, 0.0 if light == "ceiling" else light_drop / MM - LIGHT_GAP, 0.0)
     signs = np.array([[-1, 0, -1], [1, 0, -1], [1, 0, 1], [-1, 0, 1]], dtype=np.float64)
-    add(centre + signs * _LIGHT_HALF, centre + np.array([0.0, 100.0 if light == "up" else -100.0, 0.0]), 3)
-    for blocks in (_SHORT, _TALL):
+    facing = centre + np.array([0.0, 100.0 if light == "up" else -100.0, 0.0])
+    add(centre + signs * (_LIGHT_HALF * light_size), facing, 3)
+    for blocks, m in ((_SHORT, 0), (_TALL, 0 if tall_block is None else 5)):
         mid = np.mean(np.asarray(blocks, dtype=np.float64).reshape(-1, 3), axis=0)
         for quad in blocks:
             q = np.asarray(quad, dtype=np.float64)
-            add(q, 2 * q.mean(axis=0) - mid, 0)  # outward
+            add(q, 2 * q.mean(axis=0) - mid, m)  # outward: away from the block's centre
     groups = [(0, 12), (12, 10), (22, 10)]
     if light == "tray":
         tray = centre - (0.0, TRAY_GAP / MM, 0.0)
@@ -165,6 +188,32 @@ def build_room(params: Mapping[str, Any]) -> dict[str, np.ndarray]:
     return cornell_room(light, float(params.get("light_drop", 0.08)),
                         str(params.get("floor", "lambert")), float(params.get("ks", 0.8)),
                         float(params.get("gloss", 60.0)))
+
+
+# --- the camera of the CPU references --------------------------------------------------------------
+
+def camera_of(params: Mapping[str, Any]) -> OrbitCamera:
+    """``params["camera"]`` (an ``OrbitCamera`` bookmark) or the published Cornell camera."""
+    cam = OrbitCamera(**CAMERA_DEFAULTS)
+    if params.get("camera"):
+        cam.load(params["camera"])
+    return cam
+
+
+def camera_rays(camera: OrbitCamera, size: tuple[int, int], pixel: np.ndarray, jitter: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Rays through ``pixel`` ``(n,)`` int (row-major, top row first) at ``jitter`` ``(n, 2)`` in [0, 1)²:
+    ``x_ndc = 2 (i + u)/w − 1``, ``y_ndc = 1 − 2 (j + v)/h``, ``q = (P V)^{-1} (x, y, −1, 1)``; returns
+    origins (the eye) and unit directions ``(n, 3)`` float64."""
+    w, h = size
+    inv = np.linalg.inv(camera.projection(w / h) @ camera.view())
+    i, j = pixel % w, pixel // w
+    n = len(pixel)
+    ndc = np.stack([2 * (i + jitter[:, 0]) / w - 1, 1 - 2 * (j + jitter[:, 1]) / h, -np.ones(n), np.ones(n)], axis=1)
+    q = ndc @ inv.T
+    eye = camera.eye
+    d = q[:, :3] / q[:, 3:] - eye
+    return np.broadcast_to(eye, d.shape).copy(), d / np.linalg.norm(d, axis=1, keepdims=True)
 
 
 # --- the GPU's layout (shaders/path_tracing/scene.glsl) -------------------------------------------
@@ -236,9 +285,14 @@ class SceneTracer:
 
     def nearest(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray | float = np.inf
                 ) -> tuple[np.ndarray, np.ndarray]:
-        """Nearest hit ``(t (n,), triangle (n,))`` of rays ``o + t d`` (``inf``/``-1`` on a miss), by the
-        lecture's Möller–Trumbore ``[t, b1, b2] = [s2·e2, s1·s, s2·d] / (s1·e1)`` with the triple products
-        expanded so that rays × triangles are matrix products (``N = e1 × e2``)."""
+        """Nearest hit ``(t (n,), triangle (n,))`` of rays ``o + t d``, ``o, d (n, 3)`` (``inf``/``-1`` on a miss).
+
+        The lecture's Möller–Trumbore, ``[t, b1, b2] = [s2·e2, s1·s, s2·d] / (s1·e1)`` with
+        ``s = o − p0``, ``s1 = d × e2``, ``s2 = s × e1``, with each triple product expanded so that
+        rays × triangles become matrix products (``N = e1 × e2``): ``s1·e1 = −d·N``,
+        ``s1·s = e2·(o × d) − d·(e2 × p0)``, ``s2·d = −e1·(o × d) − d·(p0 × e1)``,
+        ``s2·e2 = o·N − p0·N``. Tested against :func:`viewer.rays.moller_trumbore`.
+        """
         od = np.cross(o, d)
         det = -(d @ self.n_raw.T)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -252,6 +306,15 @@ class SceneTracer:
         k = np.argmin(t, axis=1) if t.shape[1] else np.zeros(len(t), dtype=np.int64)
         best = t[np.arange(len(t)), k]
         return best, np.where(np.isfinite(best), k, -1)
+
+    def hits(self, o: np.ndarray, d: np.ndarray, alive: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One bounce of the live paths ``alive`` (rows of ``o, d (n, 3)``): the rows whose ray hits, and
+        their ``t``, triangle, point ``x = o + t d``, geometric normal and material (misses drop out)."""
+        t, tri = self.nearest(o[alive], d[alive])
+        hit = tri >= 0
+        alive, t, tri = alive[hit], t[hit], tri[hit]
+        return alive, t, tri, o[alive] + t[:, None] * d[alive], self.normal[tri], self.s["material"][tri]
 
     def visible(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``V(a, b)`` ``(n,)`` bool: nothing between the (already offset) points ``a`` and ``b``."""

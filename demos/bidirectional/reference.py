@@ -31,8 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from viewer.camera import OrbitCamera
-from viewer.light_transport import CAMERA_DEFAULTS, MIRROR, SceneTracer, about, build_room, dot
+from viewer.light_transport import MIRROR, SceneTracer, about, build_room, camera_of, camera_rays, dot
 
 HEURISTICS = ("power", "balance", "uniform")
 ESTIMATORS = ("bdpt", "path")  # every strategy, or s <= 1 (path tracing with NEE + MIS)
@@ -49,27 +48,6 @@ def strategies(max_length: int) -> list[tuple[int, int]]:
 
 def s_max_of(params: Mapping[str, Any]) -> int:
     return 1 if params["estimator"] == "path" else int(params["max_length"])
-
-
-def camera_of(params: Mapping[str, Any]) -> OrbitCamera:
-    cam = OrbitCamera(**CAMERA_DEFAULTS)
-    if params.get("camera"):
-        cam.load(params["camera"])
-    return cam
-
-
-def camera_rays(camera: OrbitCamera, size: tuple[int, int], pixel: np.ndarray, jitter: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """Rays through ``pixel (n,)`` (row-major, top row first) at ``jitter (n, 2)``: ``x_ndc = 2(i + u)/w − 1``,
-    ``y_ndc = 1 − 2(j + v)/h``, ``q = (P V)^{-1}(x, y, −1, 1)``; returns the eye and unit directions ``(n, 3)``."""
-    w, h = size
-    inv = np.linalg.inv(camera.projection(w / h) @ camera.view())
-    i, j = pixel % w, pixel // w
-    n = len(pixel)
-    ndc = np.stack([2 * (i + jitter[:, 0]) / w - 1, 1 - 2 * (j + jitter[:, 1]) / h, -np.ones(n), np.ones(n)], axis=1)
-    q = ndc @ inv.T
-    d = q[:, :3] / q[:, 3:] - camera.eye
-    return np.broadcast_to(camera.eye, d.shape).copy(), d / np.linalg.norm(d, axis=1, keepdims=True)
 
 
 def _side(n: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -159,10 +137,7 @@ class Bdpt:
         o = y + ny * EPS
         alive = np.arange(n)
         for j in range(1, self.k_max - 1):
-            t, tri = tr.nearest(o[alive], d[alive])
-            hit = tri >= 0
-            alive, t, tri = alive[hit], t[hit], tri[hit]
-            x, ng, mat = o[alive] + t[:, None] * d[alive], tr.normal[tri], tr.s["material"][tri]
+            alive, _, _, x, ng, mat = tr.hits(o, d, alive)
             out["p"][alive, j], out["n"][alive, j], out["m"][alive, j] = x, ng, mat
             out["alpha"][alive, j], out["count"][alive] = beta[alive], j + 1
             if j == self.k_max - 2:
@@ -203,11 +178,8 @@ class Bdpt:
         for c in range(1, K + 1):
             if not len(alive):
                 break
-            t, tri = tr.nearest(o[alive], d[alive])
-            hit = tri >= 0
-            alive, t, tri = alive[hit], t[hit], tri[hit]
+            alive, _, _, x, ng, mat = tr.hits(o, d, alive)
             dd = d[alive]
-            x, ng, mat = o[alive] + t[:, None] * dd, tr.normal[tri], tr.s["material"][tri]
             cp[alive, c], cn[alive, c], cm[alive, c] = x, ng, mat
             wo = -dd
             nz = _side(ng, wo)

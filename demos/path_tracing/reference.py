@@ -19,7 +19,9 @@ Estimators (``estimator``), with ``β`` the path throughput ``Π f cos θ / p``:
 Russian roulette (``rr``) from bounce ``rr_start`` on continues with ``q = min(max β, 0.95)`` and
 divides ``β`` by ``q`` (unbiased); ``max_bounces`` truncates (biased by the missing paths).
 Materials and scenes are in :mod:`demos.path_tracing.scene`. Camera rays go through a uniformly
-random point of each pixel (a box filter), ``r(t) = o + t d`` from the orbit camera's matrices.
+random point of each pixel (a box filter), ``r(t) = o + t d`` from the orbit camera's matrices. The ray
+caster, the light sampling, the materials and the camera are :mod:`viewer.light_transport`'s (shared with
+the bidirectional path tracer); this module is the estimators and the GPU's random streams.
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ from typing import Any
 
 import numpy as np
 
-from demos.path_tracing.scene import CAMERA_DEFAULTS, GLOSSY, LAMBERT, MIRROR, build_scene
+from demos.path_tracing.scene import MIRROR, build_scene
 from viewer.camera import OrbitCamera
+from viewer.light_transport import SceneTracer, camera_of, camera_rays, dot
 from viewer.random import pcg
 
 ESTIMATORS = ("plain", "nee", "mis")
@@ -43,130 +46,10 @@ EPS = 1e-5  # ray origins leave the surface by this much (m), as in trace.frag
 CHUNK = 8192  # paths traced at once
 
 
-def camera_of(params: Mapping[str, Any]) -> OrbitCamera:
-    """``params["camera"]`` (an ``OrbitCamera`` bookmark) or the published Cornell camera."""
-    cam = OrbitCamera(**CAMERA_DEFAULTS)
-    if params.get("camera"):
-        cam.load(params["camera"])
-    return cam
+class Tracer(SceneTracer):
+    """One scene prepared for vectorised tracing (:class:`~viewer.light_transport.SceneTracer`: the ray
+    caster, light sampling and materials) and the path tracer's estimators (see the module docstring)."""
 
-
-def camera_rays(camera: OrbitCamera, size: tuple[int, int], pixel: np.ndarray, jitter: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """Rays through ``pixel`` ``(n,)`` int (row-major, top row first) at ``jitter`` ``(n, 2)`` in [0, 1)²:
-    ``x_ndc = 2 (i + u)/w − 1``, ``y_ndc = 1 − 2 (j + v)/h``, ``q = (P V)^{-1} (x, y, −1, 1)``; returns
-    origins and unit directions ``(n, 3)`` float64."""
-    w, h = size
-    inv = np.linalg.inv(camera.projection(w / h) @ camera.view())
-    i, j = pixel % w, pixel // w
-    ndc = np.stack([2 * (i + jitter[:, 0]) / w - 1, 1 - 2 * (j + jitter[:, 1]) / h, -np.ones(len(pixel)),
-                    np.ones(len(pixel))], axis=1)
-    q = ndc @ inv.T
-    eye = camera.eye
-    d = q[:, :3] / q[:, 3:] - eye
-    return np.broadcast_to(eye, d.shape).copy(), d / np.linalg.norm(d, axis=1, keepdims=True)
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("ij,ij->i", a, b)
-
-
-class Tracer:
-    """One scene prepared for vectorised tracing (see the module docstring for the estimator)."""
-
-    def __init__(self, scene: Mapping[str, np.ndarray]) -> None:
-        self.s = scene
-        c = np.asarray(scene["corners"], dtype=np.float64)
-        self.p0, self.p1, self.p2 = c[:, 0], c[:, 1], c[:, 2]
-        self.e1, self.e2 = c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]
-        self.n_raw = np.cross(self.e1, self.e2)
-        self.e2xp0, self.p0xe1 = np.cross(self.e2, self.p0), np.cross(self.p0, self.e1)
-        self.p0n = np.sum(self.p0 * self.n_raw, axis=1)
-        self.normal = self.n_raw / np.linalg.norm(self.n_raw, axis=1, keepdims=True)
-        areas = np.asarray(scene["areas"], dtype=np.float64)
-        self.area = float(areas.sum())
-        self.cdf = np.cumsum(areas) / self.area
-
-    # --- geometry ---------------------------------------------------------------------------------
-    def nearest(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray | float = np.inf
-                ) -> tuple[np.ndarray, np.ndarray]:
-        """Nearest hit ``(t (n,), triangle (n,))`` of rays ``o, d (n, 3)`` (``inf``/``-1`` on a miss).
-
-        The lecture's Möller–Trumbore, ``[t, b1, b2] = [s2·e2, s1·s, s2·d] / (s1·e1)`` with
-        ``s = o − p0``, ``s1 = d × e2``, ``s2 = s × e1``, with each triple product expanded so that
-        rays × triangles become matrix products (``N = e1 × e2``): ``s1·e1 = −d·N``,
-        ``s1·s = e2·(o × d) − d·(e2 × p0)``, ``s2·d = −e1·(o × d) − d·(p0 × e1)``,
-        ``s2·e2 = o·N − p0·N``. Tested against :func:`viewer.rays.moller_trumbore`.
-        """
-        od = np.cross(o, d)
-        det = -(d @ self.n_raw.T)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inv = 1.0 / det
-            b1 = (od @ self.e2.T - d @ self.e2xp0.T) * inv
-            b2 = (-(od @ self.e1.T) - d @ self.p0xe1.T) * inv
-            t = (o @ self.n_raw.T - self.p0n) * inv
-            ok = (np.abs(det) > 1e-18) & (b1 >= 0) & (b2 >= 0) & (b1 + b2 <= 1) & (t > 0) & \
-                (t < np.asarray(t_max)[..., None])
-        t = np.where(ok, t, np.inf)
-        k = np.argmin(t, axis=1)
-        best = t[np.arange(len(t)), k]
-        return best, np.where(np.isfinite(best), k, -1)
-
-    def sample_emitter(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Points uniform over the emitters' area from ``u (n, 3)``: ``y, normal, L_e`` ``(n, 3)``."""
-        k = np.minimum(np.searchsorted(self.cdf, u[:, 0], side="right"), len(self.cdf) - 1)
-        tri = self.s["emitters"][k]
-        r = np.sqrt(u[:, 1])[:, None]
-        y = self.p0[tri] + (self.p1[tri] - self.p0[tri]) * (r * (1 - u[:, 2:3])) + \
-            (self.p2[tri] - self.p0[tri]) * (r * u[:, 2:3])
-        return y, self.normal[tri], self.s["emission"][self.s["material"][tri]]
-
-    # --- materials (scene.py's table) -------------------------------------------------------------
-    def _lobe(self, m: np.ndarray, n: np.ndarray, wo: np.ndarray, wi: np.ndarray) -> np.ndarray:
-        r = 2 * _dot(n, wo)[:, None] * n - wo
-        c = np.maximum(_dot(r, wi), 0.0)
-        return c ** self.s["gloss"][m]
-
-    def lobe_prob(self, m: np.ndarray) -> np.ndarray:
-        ks = self.s["ks"][m]
-        diffuse = (1 - ks) * self.s["albedo"][m].mean(axis=1)
-        return np.where(self.s["kind"][m] == GLOSSY, ks / np.maximum(ks + diffuse, 1e-30), 0.0)
-
-    def brdf(self, m: np.ndarray, n: np.ndarray, wo: np.ndarray, wi: np.ndarray) -> np.ndarray:
-        """``f_r (k, 3)``: 0 below the horizon and for the mirror's delta."""
-        kind, rho, ks = self.s["kind"][m], self.s["albedo"][m], self.s["ks"][m][:, None]
-        lobe = ((self.s["gloss"][m] + 2) / (2 * np.pi) * self._lobe(m, n, wo, wi))[:, None]
-        f = np.where((kind == LAMBERT)[:, None], rho / np.pi, (1 - ks) * rho / np.pi + ks * lobe)
-        return np.where(((kind != MIRROR) & (_dot(n, wi) > 0))[:, None], f, 0.0)
-
-    def brdf_pdf(self, m: np.ndarray, n: np.ndarray, wo: np.ndarray, wi: np.ndarray) -> np.ndarray:
-        ps = self.lobe_prob(m)
-        p = (1 - ps) * np.maximum(_dot(n, wi), 0) / np.pi + ps * (self.s["gloss"][m] + 1) / (2 * np.pi) * \
-            self._lobe(m, n, wo, wi)
-        return np.where(self.s["kind"][m] == MIRROR, 0.0, p)
-
-    def brdf_sample(self, m: np.ndarray, n: np.ndarray, wo: np.ndarray, u: np.ndarray
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``wi (k, 3)``, ``pdf (k,)`` and ``f cos θi / pdf (k, 3)`` (mirror: ``R(ωo)``, 0, ``ks``)."""
-        ps = self.lobe_prob(m)
-        spec = u[:, 0] < ps
-        u1 = np.clip(np.where(spec, u[:, 0] / np.maximum(ps, 1e-30), (u[:, 0] - ps) / np.maximum(1 - ps, 1e-30)), 0, 1)
-        phi = 2 * np.pi * u[:, 1]
-        r = 2 * _dot(n, wo)[:, None] * n - wo
-        axis = np.where(spec[:, None], r, n)
-        c = np.where(spec, u1 ** (1 / (self.s["gloss"][m] + 1)), np.sqrt(np.maximum(1 - u1, 0)))
-        wi = _about(axis, c, phi)
-        mirror = self.s["kind"][m] == MIRROR
-        wi = np.where(mirror[:, None], r, wi)
-        pdf = self.brdf_pdf(m, n, wo, wi)
-        cos = _dot(n, wi)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            weight = np.where(((pdf > 0) & (cos > 0))[:, None], self.brdf(m, n, wo, wi) * cos[:, None] /
-                              pdf[:, None], 0.0)
-        weight = np.where(mirror[:, None], self.s["ks"][m][:, None], weight)
-        return wi, pdf, weight
-
-    # --- paths --------------------------------------------------------------------------------------
     def radiance(self, o: np.ndarray, d: np.ndarray, rng: np.random.Generator | PcgStreams, p: Mapping[str, Any],
                  record: list[dict[str, Any]] | None = None) -> np.ndarray:
         """``(n, 3, 3)``: the emitted, direct and indirect parts of each path's radiance.
@@ -197,14 +80,9 @@ class Tracer:
         for depth in range(bounces + 1):
             if not len(alive):
                 break
-            t, tri = self.nearest(o[alive], d[alive])
-            hit = tri >= 0
-            alive, t, tri = alive[hit], t[hit], tri[hit]
+            alive, t, tri, x, ng, mat = self.hits(o, d, alive)
             dd = d[alive]
-            ng = self.normal[tri]
-            mat = self.s["material"][tri]
-            x = o[alive] + t[:, None] * dd
-            cos_hit = _dot(ng, dd)
+            cos_hit = dot(ng, dd)
             le = np.where((cos_hit < 0)[:, None], self.s["emission"][mat], 0.0)
             w = np.ones(len(alive))
             if est == 1:
@@ -220,15 +98,15 @@ class Tracer:
             if depth == bounces:
                 break
             wo = -dd
-            n = ng * np.where(_dot(ng, wo) > 0, 1.0, -1.0)[:, None]
+            n = ng * np.where(dot(ng, wo) > 0, 1.0, -1.0)[:, None]
             xs = x + n * EPS
             u3 = draw(3)
             if est != 0:
                 y, nl, le_y = self.sample_emitter(u3)
                 to = y - xs
-                dist2 = _dot(to, to)
+                dist2 = dot(to, to)
                 wi = to / np.sqrt(dist2)[:, None]
-                cos_l, cos_s = -_dot(nl, wi), _dot(n, wi)
+                cos_l, cos_s = -dot(nl, wi), dot(n, wi)
                 ok = (cos_l > 0) & (cos_s > 0) & (self.s["kind"][mat] != MIRROR)
                 rows = np.flatnonzero(ok)
                 if len(rows):
@@ -249,7 +127,7 @@ class Tracer:
                 q = np.minimum(beta[alive].max(axis=1), 0.95)
                 go &= draw(1)[:, 0] < q
                 beta[alive] /= np.where(q > 0, q, 1.0)[:, None]
-            side = np.where(_dot(ng, wi) > 0, 1.0, -1.0)[:, None]
+            side = np.where(dot(ng, wi) > 0, 1.0, -1.0)[:, None]
             o[alive] = x + side * ng * EPS
             d[alive] = wi
             alive = alive[go]
@@ -310,17 +188,6 @@ class PcgStreams:
             self.s[rows] = pcg(self.s[rows])
             out[:, j] = (self.s[rows] >> np.uint32(8)).astype(np.float64) / 16777216.0
         return out
-
-
-def _about(axis: np.ndarray, c: np.ndarray, phi: np.ndarray) -> np.ndarray:
-    """Directions at ``cos α = c`` from unit ``axis`` ``(k, 3)``, azimuth ``phi`` (Duff et al.'s basis)."""
-    s = np.where(axis[:, 2] >= 0, 1.0, -1.0)
-    a = -1 / (s + axis[:, 2])
-    b = axis[:, 0] * axis[:, 1] * a
-    t = np.stack([1 + s * axis[:, 0] ** 2 * a, s * b, -s * axis[:, 0]], axis=1)
-    bb = np.stack([b, s + axis[:, 1] ** 2 * a, -axis[:, 1]], axis=1)
-    sn = np.sqrt(np.clip(1 - c * c, 0, 1))
-    return (sn * np.cos(phi))[:, None] * t + (sn * np.sin(phi))[:, None] * bb + c[:, None] * axis
 
 
 def _power(a: np.ndarray, b: np.ndarray) -> np.ndarray:
