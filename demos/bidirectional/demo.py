@@ -2,7 +2,8 @@
 beside the path tracer, in a Cornell box whose light faces the ceiling.
 
 Every picture is ``shaders/bidirectional/bdpt.frag`` accumulated into float targets
-(:mod:`demos.bidirectional.passes`), shown with an exposure and sRGB (``path_tracing/display.frag``).
+(:mod:`demos.bidirectional.passes`, :mod:`viewer.progressive`), shown with an exposure and sRGB
+(``path_tracing/display.frag``).
 An estimate restarts whenever anything it depends on changes; raising ``spp`` continues it. ``cglab shot``
 traces all ``spp`` samples in its one ``render`` call; the window adds a band of rows per frame.
 
@@ -16,7 +17,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import moderngl
 import numpy as np
 
 from demos.bidirectional.checks import CHECKS
@@ -24,15 +24,14 @@ from demos.bidirectional.notes import NOTES
 from demos.bidirectional.passes import Accumulator, Sampler, camera_uniforms, trace_uniforms
 from demos.bidirectional.reference import ESTIMATORS, HEURISTICS
 from demos.bidirectional.stories import STORIES
-from demos.bidirectional.views import FRAME_BUDGET, VIEWS, Slot, layout, slots
+from demos.bidirectional.views import VIEWS, Slot, layout, slots
 from viewer.camera import OrbitCamera
 from viewer.demo import Demo, Frame
-from viewer.gl import clip
 from viewer.labels import DIM, Labels
 from viewer.light_transport import CAMERA_DEFAULTS, build_room
 from viewer.params import Bool, Choice, Float, Int, Schema, Values
+from viewer.progressive import FRAME_BUDGET, Display, rate
 
-_TRI = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]], dtype="f4")
 SCENES = ("indirect", "cornell", "caustic", "furnace")
 COMPARE_AT = ("samples", "time")
 # t_BDPT / t_path per sample (headless pictures use it, so that they stay deterministic): measured on llvmpipe
@@ -97,8 +96,7 @@ class BidirectionalDemo(Demo):
     def setup(self) -> None:
         gl = self.gl
         self.sampler = Sampler(gl)
-        self.display = gl.program("common/blit.vert", "path_tracing/display.frag")
-        self.display_vao = gl.vertex_array(self.display, [(gl.buffer(_TRI), "2f", "in_position")])
+        self.display = Display(gl, "path_tracing/display.frag")
         self.labels = Labels(gl)
         self.slots: dict[str, Accumulator] = {}
 
@@ -181,24 +179,10 @@ class BidirectionalDemo(Demo):
         self._measured = progressive
         gain = v.cell_gain if v.view == "strategies" else 1.0
         for slot, rect, acc in shown:
-            self._show(acc, rect, v.exposure * gain)
+            self.display.show(acc, rect, u_exposure=float(v.exposure * gain))
             self._title(labels, rect, slot, acc)
         self._footer(labels, frame.rect, [acc for _, _, acc in shown])
         self.ctx.viewport = frame.rect
-
-    def _show(self, acc: Accumulator, rect: tuple[int, int, int, int], exposure: float) -> None:
-        ctx = self.ctx
-        ctx.viewport = rect
-        ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST)
-        self.display.set(u_image=0, u_exposure=float(exposure))
-        acc.mean_texture.use(0)
-        self.display_vao.render(moderngl.TRIANGLES)
-        if acc.row > 0:  # the rows of the pass in progress are newer
-            top = round(rect[3] * acc.row / acc.size[1])
-            previous = clip(ctx, (rect[0], rect[1] + rect[3] - top, rect[2], top))
-            acc.pending_texture.use(0)
-            self.display_vao.render(moderngl.TRIANGLES)
-            ctx.scissor = previous
 
     def _title(self, labels: Labels, rect: tuple[int, int, int, int], slot: Slot, acc: Accumulator) -> None:
         v = self.values
@@ -263,9 +247,7 @@ class BidirectionalDemo(Demo):
         return explain_pixel(self.values, pixel, size, camera)
 
     def info(self, size: tuple[int, int]) -> dict[str, Any]:
-        accs = list(self.slots.values())
-        seconds = sum(a.seconds for a in accs)
-        out: dict[str, Any] = {"samples per second": sum(a.traced for a in accs) / seconds if seconds else 0.0}
+        out: dict[str, Any] = {"samples per second": rate(list(self.slots.values()))}
         for name, acc in self.slots.items():
             out[f"{name}: spp"] = acc.count
         return out

@@ -16,7 +16,6 @@ from demos.bidirectional.passes import ALL
 from demos.bidirectional.reference import strategies
 
 VIEWS = ("image", "strategies", "compare")
-FRAME_BUDGET = 0.045  # s of tracing per window frame
 
 
 @dataclass(frozen=True)

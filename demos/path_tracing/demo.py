@@ -1,8 +1,8 @@
 """The path_tracing demo: a progressive GLSL path tracer of the Cornell box and pbrt's furnace.
 
 Every picture is ``shaders/path_tracing/trace.frag`` accumulated into float targets
-(:mod:`demos.path_tracing.passes`), shown with an exposure and sRGB; the views and the window's
-progress are in :mod:`demos.path_tracing.views`. The estimate restarts whenever anything it
+(:mod:`demos.path_tracing.passes`, :mod:`viewer.progressive`), shown with an exposure and sRGB; the
+views and the window's progress are in :mod:`demos.path_tracing.views`. The estimate restarts whenever anything it
 depends on changes (scene, materials, estimator, bounces, roulette, seed, camera, size, shader);
 raising ``spp`` continues it. ``cglab shot`` traces all ``spp`` samples in its one ``render`` call.
 """
@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import moderngl
 import numpy as np
 
 from demos.path_tracing.checks import CHECKS
@@ -20,14 +19,13 @@ from demos.path_tracing.passes import Accumulator, Tracer, camera_uniforms, trac
 from demos.path_tracing.reference import ALL_LENGTHS, ESTIMATORS
 from demos.path_tracing.scene import CAMERA_DEFAULTS, SCENES, build_scene
 from demos.path_tracing.stories import STORIES
-from demos.path_tracing.views import FRAME_BUDGET, SLOTS, VIEWS, Slot, advance, complete, layout, rate
+from demos.path_tracing.views import FRAME_BUDGET, SLOTS, VIEWS, Slot, layout, rate
 from viewer.camera import OrbitCamera
 from viewer.demo import Demo, Frame
-from viewer.gl import clip
 from viewer.labels import DIM, Labels
 from viewer.params import Bool, Choice, Float, Int, Schema, Values
+from viewer.progressive import Display
 
-_TRI = np.array([[-1.0, -1.0], [3.0, -1.0], [-1.0, 3.0]], dtype="f4")
 _CORNELL = {"scene": "cornell"}
 _SHINY = [{"scene": "cornell", "floor": ("glossy", "mirror")}, {"scene": "cornell", "tall_block": ("glossy", "mirror")}]
 _GLOSSY = [{"scene": "cornell", "floor": "glossy"}, {"scene": "cornell", "tall_block": "glossy"}]
@@ -87,8 +85,7 @@ class PathTracingDemo(Demo):
     def setup(self) -> None:
         gl = self.gl
         self.tracer = Tracer(gl)
-        self.display = gl.program("common/blit.vert", "path_tracing/display.frag")
-        self.display_vao = gl.vertex_array(self.display, [(gl.buffer(_TRI), "2f", "in_position")])
+        self.display = Display(gl, "path_tracing/display.frag")
         self.labels = Labels(gl)
         self.slots: dict[str, Accumulator] = {}
         self.scene: dict[str, np.ndarray] | None = None
@@ -105,7 +102,7 @@ class PathTracingDemo(Demo):
         """The accumulated estimate of ``slot`` for ``values`` seen by ``camera`` at ``size`` (tracing
         size, pixels): restarted when anything it depends on changed, then advanced — to ``spp`` now, or
         (``progressive``) by one band of rows within ``budget`` seconds."""
-        scene = self._scene(values)
+        self._scene(values)
         key = (tuple(values[k] for k in TRACED), tuple(sorted(camera.to_json().items(), key=lambda kv: kv[0])),
                slot, self.tracer.program.generation)
         key = repr(key)
@@ -116,10 +113,9 @@ class PathTracingDemo(Demo):
             acc.reset(size, key)
         uniforms = {**camera_uniforms(camera, acc.size), **trace_uniforms(values, slot.window, slot.estimator)}
         if progressive:
-            advance(self.tracer, acc, values.spp, uniforms, budget)
+            self.tracer.advance(acc, values.spp, uniforms, budget)
         else:
-            complete(self.tracer, acc, values.spp, uniforms, (len(scene["corners"]), len(scene["areas"])),
-                     values.max_bounces)
+            self.tracer.complete(acc, values.spp, uniforms)
         return acc
 
     def gpu_estimate(self, values: Values, size: tuple[int, int], slot: str = "image",
@@ -164,24 +160,10 @@ class PathTracingDemo(Demo):
             shown.append((slot, rect, self.estimate(v, frame.camera, size, slot, progressive, budget)))
         speed = rate([acc for _, _, acc in shown])
         for slot, rect, acc in shown:
-            self._show(acc, rect, v.exposure)
+            self.display.show(acc, rect, u_exposure=float(v.exposure))
             self._title(labels, rect, slot, acc)
         self._footer(labels, frame.rect, [acc for _, _, acc in shown], speed if progressive else None)
         self.ctx.viewport = frame.rect
-
-    def _show(self, acc: Accumulator, rect: tuple[int, int, int, int], exposure: float) -> None:
-        ctx = self.ctx
-        ctx.viewport = rect
-        ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST)
-        self.display.set(u_image=0, u_exposure=float(exposure))
-        acc.mean_texture.use(0)
-        self.display_vao.render(moderngl.TRIANGLES)
-        if acc.row > 0:  # the rows of the pass in progress are newer
-            top = round(rect[3] * acc.row / acc.size[1])
-            previous = clip(ctx, (rect[0], rect[1] + rect[3] - top, rect[2], top))
-            acc.pending_texture.use(0)
-            self.display_vao.render(moderngl.TRIANGLES)
-            ctx.scissor = previous
 
     def _title(self, labels: Labels, rect: tuple[int, int, int, int], slot: Slot, acc: Accumulator) -> None:
         """The sub-view's title, and the furnace's measured mean."""
