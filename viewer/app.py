@@ -216,8 +216,7 @@ class App(Chrome, Pacing):
         self._guarded("reference", self.reference.update, self.ctx, self.live, self.clock(), in_frame=False)
         if self._ui_still():  # the panels' pixels are kept and nothing they show changed: the view only
             self._render_view(self.layout, kept=True)
-            self.window.draw_ui(self._draw_data, self.panels.last.overlay)  # last build's lists are valid
-            self.panels.kept += 1
+            self.window.draw_ui(self._draw_data, self.panels.still().overlay)  # last build's lists are valid
         else:
             self._build_and_draw()
         self.window.swap()

@@ -79,6 +79,11 @@ class PanelReuse:
         self.last = Decision(True, why, tuple(inside))
         return self.last
 
+    def still(self) -> Decision:
+        """A frame that did not build the UI (nothing changed): the last decision holds, counted as kept."""
+        self.kept += 1
+        return self.last
+
     def _full(self, why: str, sig: int | None, now: float) -> Decision:
         self.full += 1
         self._signature, self._drawn_at = sig, now
@@ -112,10 +117,6 @@ class PanelReuse:
         ctx.scissor = MARKER
         screen.clear(grey, grey, grey, 1.0, viewport=MARKER)
         ctx.scissor = previous
-
-    def resized(self) -> None:
-        """A new back buffer: nothing in it can be kept (the lists' hash changes too; this is explicit)."""
-        self._signature = None
 
 
 def signature(draw_data: Any, lists: Sequence[int], generations: tuple = ()) -> int | None:
