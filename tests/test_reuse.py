@@ -32,8 +32,27 @@ def _kept_then_full(drv) -> tuple[np.ndarray, np.ndarray, str]:
     return kept, full, why
 
 
-def test_a_frame_that_keeps_the_panels_equals_a_full_redraw(drv):
-    kept, full, _ = _kept_then_full(drv)
+@pytest.mark.parametrize("mode", ["panels", "reference view (F3)", "large theme (F2)", "lecture mode (Tab)",
+                                  "story caption"])
+def test_a_frame_that_keeps_the_panels_equals_a_full_redraw(drv, mode):
+    app = drv.app
+    if mode == "reference view (F3)":
+        app.reference.open = True
+    elif mode == "large theme (F2)":
+        app.do("theme")
+    elif mode == "lecture mode (Tab)":
+        app.hide_ui = True
+    elif mode == "story caption":
+        app.lecture.start(app.live, "steps")
+    try:
+        drv.frames(6)
+        kept, full, _ = _kept_then_full(drv)
+    finally:
+        app.reference.open = app.hide_ui = False
+        app.lecture.start(app.live, None)
+        if app.ui.high_contrast:
+            app.do("theme")
+        drv.frames(2)
     differ = np.abs(kept.astype(int) - full.astype(int)).max(axis=-1) > 0
     assert differ.sum() <= 1, f"{differ.sum()} pixels differ (1 allowed: the probe's marker pixel)"
 

@@ -61,8 +61,8 @@ class Layout:
 def _bands(x: float, y: float, w: float, h: float, caption_h: float, dock_h: float
            ) -> tuple[Rect, Rect | None, Rect | None]:
     """The view, the reference dock and the caption, stacked top to bottom in ``(x, y, w, h)``."""
-    cap = min(max(caption_h, 0.0), 0.45 * h)
-    dock = min(max(dock_h, 0.0), 0.5 * (h - cap))
+    cap = float(round(min(max(caption_h, 0.0), 0.45 * h)))  # whole units: imgui puts windows on whole pixels,
+    dock = float(round(min(max(dock_h, 0.0), 0.5 * (h - cap))))  # so a band's window meets the view's edge
     view = Rect(x, y, w, max(h - cap - dock, 1.0))
     dock_rect = Rect(x, y + view.h, w, dock) if dock > 0 else None
     caption = Rect(x, y + h - cap, w, cap) if cap > 0 else None
@@ -86,6 +86,7 @@ def compute_layout(window: tuple[float, float], fb_size: tuple[int, int], top: f
     if left_w + right_w > room:
         k = room / max(left_w + right_w, 1.0)
         left_w, right_w = left_w * k, right_w * k
+    left_w, right_w = float(round(left_w)), float(round(right_w))
     body = max(h - top, 1.0)
     left = Rect(0.0, top, left_w, body)
     right = Rect(w - right_w, top, right_w, body)
