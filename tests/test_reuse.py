@@ -70,24 +70,42 @@ def test_a_notice_over_the_view_is_drawn_on_each_kept_frame_without_piling_up(dr
     app.ui.notices.clear()
 
 
-def test_a_changed_panel_is_drawn_and_a_frozen_signature_would_show_stale_pixels(drv, monkeypatch):
-    """Change a slider's value: the panel's lists change, the frame is drawn in full. With the hash
-    frozen (a planted bug) the kept frame would still show the old number: the check above fails."""
+def test_a_changed_panel_alone_is_drawn_again_and_equals_a_full_redraw(drv):
+    """Change a slider's value: only the controls' sidebar is cleared and drawn again (the notes'
+    sidebar and the menu bar keep their pixels), and the window equals a full redraw."""
+    app = drv.app
+    name = next(iter(app.live.values.keys()))
+    drv.frames(4)
+    value = app.live.values[name]
+    app.live.set_values({name: _other(value)})
+    drv.frames(1)
+    last = app.panels.last
+    assert last.why == "partial" and last.repaint == (0,), last  # region 0: the left sidebar
+    partial = _window(app)
+    full = _full(drv)
+    assert (np.abs(partial.astype(int) - full.astype(int)).max(axis=-1) > 0).sum() <= 1
+    app.live.set_values({name: value})
+
+
+def test_a_frozen_signature_would_show_stale_pixels(drv, monkeypatch):
+    """With the hash blind to the lists' content (a planted bug) a changed slider keeps its old number
+    on screen: what the tests above compare would differ."""
+    import zlib
+
     import viewer.ui.reuse as reuse
 
     app = drv.app
     name = next(iter(app.live.values.keys()))
+    monkeypatch.setattr(reuse, "signature", lambda d, lists: zlib.crc32(repr(tuple(lists)).encode()))  # the bug
     drv.frames(3)
-    assert app.panels.last.reuse
-    monkeypatch.setattr(reuse, "signature", lambda *a, **k: app.panels._signature)  # the planted bug
     value = app.live.values[name]
     app.live.set_values({name: _other(value)})
     drv.frames(2)
-    assert app.panels.last.reuse  # frozen: kept although the panel changed
+    assert app.panels.last.why == "kept"  # blind: kept although the panel changed
     stale = _window(app)
     monkeypatch.undo()
     drv.frames(1)
-    assert not app.panels.last.reuse and app.panels.last.why == "ui changed"
+    assert app.panels.last.why == "partial"
     fresh = _window(app)
     assert (np.abs(stale.astype(int) - fresh.astype(int)).max(axis=-1) > 0).sum() > 20
     app.live.set_values({name: value})

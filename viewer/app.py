@@ -240,10 +240,12 @@ class App(Chrome, Pacing):
             self._guarded("mouse", self.view_input.update, layout, self.live)
         self._guarded("explain", self.inspector.update, self.live, layout.view_size(), in_frame=False)
         draw_data = self._draw_data = self.window.end_ui()
-        view = layout.view
-        kept = self.panels.decide(draw_data, (view.x, view.y, view.w, view.h), self._ui_generations(),
+        view, regions = layout.view, [(r.x, r.y, r.w, r.h) for r, _ in layout.regions()]
+        kept = self.panels.decide(draw_data, (view.x, view.y, view.w, view.h), regions, self._ui_generations(),
                                   self.clock(), force=self._shot == "ui")
         self._render_view(layout, kept.reuse)
+        if kept.repaint:  # these regions' lists changed: their background again, then their lists
+            self._clear_panels(layout, kept.repaint)
         self.window.draw_ui(draw_data, kept.overlay if kept.reuse else None)
         self.panels.plant_marker(self.ctx, self.ctx.screen)
         if self._shot == "ui":
@@ -403,7 +405,7 @@ class App(Chrome, Pacing):
         screen.use()
         ctx.scissor = None
         ctx.viewport = (0, 0, *fb)
-        bg = (0.0, 0.0, 0.0) if self.ui.high_contrast else (0.07, 0.075, 0.09)
+        bg = self._background()
         vp = layout.view_viewport()
         if not kept:
             self.panels.check_marker(screen)

@@ -208,21 +208,24 @@ class Chrome:
             else:
                 self.right_w = max(width / k, 160.0)
 
-    def _clear_panels(self, layout: Any) -> None:
-        """Paint the sidebars' background (their imgui windows draw none), over any demo overdraw."""
-        if self.hide_ui:
+    def _background(self) -> tuple[float, float, float]:
+        """The window's colour behind the view and the bands (F2's theme: black)."""
+        return (0.0, 0.0, 0.0) if self.ui.high_contrast else (0.07, 0.075, 0.09)
+
+    def _clear_panels(self, layout: Any, only: tuple[int, ...] | None = None) -> None:
+        """Paint the background of the UI's regions beside the view (``only``: these indices of
+        ``layout.regions()``; None: the sidebars, which draw no imgui background of their own)."""
+        if self.hide_ui and only is None:
             return
-        ctx, fb = self.ctx, layout.fb_size
-        col = self.imgui.get_style().color_(self.imgui.Col_.window_bg)
-        sx, sy = layout.fb_scale
-        for rect in (layout.left, layout.right):
-            if rect is None:
+        ctx = self.ctx
+        panel = self.imgui.get_style().color_(self.imgui.Col_.window_bg)
+        bg = self._background()
+        for i, (rect, sidebar) in enumerate(layout.regions()):
+            if (only is None and not sidebar) or (only is not None and i not in only):
                 continue
-            x0, x1 = round(rect.x * sx), round((rect.x + rect.w) * sx)
-            top, bottom = round(rect.y * sy), round((rect.y + rect.h) * sy)
-            vp = (x0, fb[1] - bottom, max(x1 - x0, 1), max(bottom - top, 1))
+            vp = layout.gl_rect(rect)
             ctx.scissor = vp
-            ctx.screen.clear(col.x, col.y, col.z, 1.0, viewport=vp)
+            ctx.screen.clear(*((panel.x, panel.y, panel.z) if sidebar else bg), 1.0, viewport=vp)
         ctx.scissor = None
 
     def _draw_notices(self, layout: Any) -> None:

@@ -38,11 +38,23 @@ class Layout:
 
     def view_viewport(self) -> tuple[int, int, int, int]:
         """The 3D view as a GL viewport ``(x, y, w, h)`` in framebuffer pixels, origin bottom-left."""
+        return self.gl_rect(self.view)
+
+    def regions(self) -> tuple[tuple[Rect, bool], ...]:
+        """The UI's areas beside the view, each redrawn on its own when its lists change
+        (:mod:`viewer.ui.reuse`): ``(rect, is_sidebar)`` for the sidebars (their background is the
+        panels' colour), the menu bar, the reference dock and the caption band, those there are."""
+        bars = [(r, True) for r in (self.left, self.right) if r is not None]
+        top = [(Rect(0.0, 0.0, self.window[0], self.top), False)] if self.top > 0 else []
+        return (*bars, *top, *((r, False) for r in (self.dock, self.caption) if r is not None))
+
+    def gl_rect(self, r: Rect) -> tuple[int, int, int, int]:
+        """``r`` (window units, top-left origin) as a GL rectangle in framebuffer pixels, bottom-left origin."""
         sx, sy = self.fb_scale
-        x0 = round(self.view.x * sx)
-        x1 = round((self.view.x + self.view.w) * sx)
-        top = round(self.view.y * sy)
-        bottom = round((self.view.y + self.view.h) * sy)
+        x0 = round(r.x * sx)
+        x1 = round((r.x + r.w) * sx)
+        top = round(r.y * sy)
+        bottom = round((r.y + r.h) * sy)
         x0, x1 = max(0, x0), min(self.fb_size[0], x1)
         top, bottom = max(0, top), min(self.fb_size[1], bottom)
         w, h = max(1, x1 - x0), max(1, bottom - top)

@@ -53,14 +53,15 @@ class Pacing:
         return False
 
     def _ui_still(self) -> bool:
-        """Whether this frame may skip building the UI (imgui's frame, the panels' Python): its pixels
-        are being kept (:mod:`viewer.ui.reuse`), nothing waits in imgui's input queue (no key, click
-        or pointer move), no button is held, no text field is active, nothing the panels show has
-        changed (``_still_key``) and the last build is under :data:`UI_REFRESH` old."""
+        """Whether this frame may skip building the UI (imgui's frame, the panels' Python): the last
+        build changed nothing (``PanelReuse.settled``: imgui has settled), nothing waits in imgui's
+        input queue (no key, click or pointer move), no button is held, no text field is active,
+        nothing the panels show has changed (``_still_key``) and the last build is under
+        :data:`UI_REFRESH` old."""
         from imgui_bundle import imgui
 
         key = self._still_key()
-        still = (self.panels.enabled and self.panels.last.reuse and self._calm >= CALM_FRAMES and key == self._built_key
+        still = (self.panels.enabled and self.panels.settled and self._calm >= CALM_FRAMES and key == self._built_key
                  and time.perf_counter() - self._built_at < UI_REFRESH
                  and imgui.get_current_context().input_events_queue.size() == 0)
         if still:
