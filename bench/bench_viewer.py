@@ -140,7 +140,7 @@ def edit_latency(app, path: Path, edits: int, kind: str) -> list[float]:
     return lat
 
 
-def frame_times(app, frames: int, in_view: bool = False) -> tuple[list[float], list[float]]:
+def frame_times(app, frames: int, in_view: bool = False, before=None) -> tuple[list[float], list[float]]:
     """Alternate frames of the full app and of a bare glfw + moderngl window drawing the same demo:
     over the whole window, or (``in_view``) into the app's view rectangle, the same pixels the app's
     demo draws, so that the difference is the UI alone."""
@@ -173,6 +173,8 @@ def frame_times(app, frames: int, in_view: bool = False) -> tuple[list[float], l
             if i >= 10:
                 bare.append(time.perf_counter() - t)
             glfw.make_context_current(app.window.handle)
+            if before is not None:
+                before(i)
             t = time.perf_counter()
             app.step()
             app.ctx.screen.read(viewport=(0, 0, 1, 1))
@@ -192,16 +194,31 @@ def ui_frame_times(app, frames: int) -> None:
     and with the UI drawn every frame (what a frame costs while the user works the panels), the bare
     window drawing the demo over the whole window and into the app's view rectangle."""
     panels = app.panels
-    for enabled, what in ((True, "UI still (panels' pixels kept)"), (False, "UI drawn every frame")):
+    io = app.imgui.get_io()
+
+    def scroll(side: str):  # the pointer over a sidebar, the wheel turning: that sidebar changes each frame
+        def before(i: int) -> None:
+            r = getattr(app.layout, side)
+            io.add_mouse_pos_event(r.x + r.w / 2, r.y + r.h / 2)
+            io.add_mouse_wheel_event(0.0, -1.0 if i % 6 < 3 else 1.0)
+        return before
+
+    regimes = (("UI still (panels' pixels kept)", True, None),
+               ("the controls (left) scrolled every frame", True, scroll("left")),
+               ("the notes (right) scrolled every frame", True, scroll("right")),
+               ("UI drawn in full every frame", False, None))
+    for what, enabled, before in regimes:
         panels.enabled = enabled
         for in_view in (False, True):
-            kept0, full0 = panels.kept, panels.full
-            full, bare = frame_times(app, frames, in_view)
+            counts0 = (panels.kept, panels.partial, panels.full)
+            full, bare = frame_times(app, frames, in_view, before)
             mf, mb = statistics.median(full), statistics.median(bare)
+            now = (panels.kept, panels.partial, panels.full)
+            kept, part, whole = (a - b for a, b in zip(now, counts0, strict=True))
             where = "bare draws into the view's rectangle" if in_view else "bare draws over the whole window"
             print(f"  {what}, {where}:")
-            print(f"    full UI (panels, notes, menu): {ms(full)}; kept {panels.kept - kept0} of "
-                  f"{panels.kept - kept0 + panels.full - full0} frames (probe: {panels.state})")
+            print(f"    full UI (panels, notes, menu): {ms(full)}; frames kept {kept}, one region redrawn {part}, "
+                  f"all {whole} (probe: {panels.state})")
             print(f"    bare glfw + moderngl:          {ms(bare)}")
             print(f"    ratio full / bare: {mf / mb:.2f}; UI overhead {(mf - mb) * 1000:.1f} ms per frame")
     panels.enabled = True
