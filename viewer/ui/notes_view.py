@@ -76,6 +76,7 @@ class NotesView:
         first = True
         pending_space = False
         space_w = imgui.calc_text_size(" ").x
+        fonts: dict[tuple[bool, bool], Any] = {}  # imgui_md's font per (italic, bold), looked up once per call
         for kind, value in tokens(text):
             if kind in ("bold", "italic"):
                 style[kind] = not style[kind]
@@ -91,24 +92,29 @@ class NotesView:
                 else:
                     tex_id, (iw, ih) = got
                     w, draw = iw / scale, ("image", (tex_id, iw / scale, ih / scale))
-            else:
-                font = imgui_md.get_font(imgui_md.MarkdownFontSpec(style["italic"], style["bold"], 0))
+            else:  # a word: measured and drawn in its font, pushed once
+                spec = (style["italic"], style["bold"])
+                font = fonts.get(spec)
+                if font is None:
+                    font = fonts[spec] = imgui_md.get_font(imgui_md.MarkdownFontSpec(*spec, 0))
                 imgui.push_font(font.font, font.size)
-                w = imgui.calc_text_size(value).x
+                self._place(imgui.calc_text_size(value).x, first, pending_space, space_w, left, right)
+                imgui.text_unformatted(value)
                 imgui.pop_font()
-                draw = ("word", (value, font))
-            if not first:
-                x = imgui.get_item_rect_max().x + (space_w if pending_space else 0.0)
-                if x + w <= right or x <= left:
-                    imgui.same_line(0.0, space_w if pending_space else 0.0)
+                first, pending_space = False, False
+                continue
+            self._place(w, first, pending_space, space_w, left, right)
             first, pending_space = False, False
             if draw[0] == "image":
                 tex_id, iw, ih = draw[1]
                 imgui.image(imgui.ImTextureRef(tex_id), (iw, ih))
-            elif draw[0] == "word":
-                word, font = draw[1]
-                imgui.push_font(font.font, font.size)
-                imgui.text_unformatted(word)
-                imgui.pop_font()
             else:
                 imgui.text_disabled(draw[1])
+
+    @staticmethod
+    def _place(w: float, first: bool, pending_space: bool, space_w: float, left: float, right: float) -> None:
+        """Continue the line after the previous item when the next one (``w`` wide) still fits."""
+        if not first:
+            x = imgui.get_item_rect_max().x + (space_w if pending_space else 0.0)
+            if x + w <= right or x <= left:
+                imgui.same_line(0.0, space_w if pending_space else 0.0)
