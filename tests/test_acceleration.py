@@ -162,22 +162,42 @@ def test_mouse_hooks_return_updates():
     assert demo.mouse_press(200, 300, 0, (1280, 720)) is None
 
 
-BUGS = {
-    "wrong_child_order": ("int near = d[code] < 0.0 ? 1 : 0;", "int near = d[code] < 0.0 ? 0 : 1;",
+BUGS = {  # file under shaders/, old, new, checks that fail
+    "wrong_child_order": ("acceleration/traverse.glsl", "int near = d[code] < 0.0 ? 1 : 0;",
+                          "int near = d[code] < 0.0 ? 0 : 1;",
                           ["bvh_sah_counters", "bvh_median_counters", "kdtree_counters"]),
-    "skipped_near_child": ("            PUSH(first + near);\n", "", ["bvh_sah_ids_equal_cpu", "bvh_sah_shadows"]),
-    "strict_box_test": ("    return t0 <= t1;", "    return t0 < t1;", ["bvh_sah_ids_equal_cpu"]),
+    "skipped_near_child": ("acceleration/traverse.glsl", "            PUSH(first + near);\n", "",
+                           ["bvh_sah_ids_equal_cpu", "bvh_sah_shadows"]),
+    # the slab test the trees' boxes and the grids' clip share (common/dda.glsl: box_range)
+    "strict_box_test": ("common/dda.glsl", "    return t0 <= t1;", "    return t0 < t1;", ["bvh_sah_ids_equal_cpu"]),
 }
 
 
 @pytest.mark.parametrize("bug", sorted(BUGS))
 def test_planted_traversal_bugs_fail_the_checks(ctx, broken_shaders, tmp_path, bug):
-    old, new, names = BUGS[bug]
-    lib = broken_shaders.edit("acceleration/traverse.glsl", old, new)
+    path, old, new, names = BUGS[bug]
+    lib = broken_shaders.edit(path, old, new)
     for name in names:
         r = run_check(ctx, DEMO, CHECKS[name], lib, artifacts=tmp_path / "art")
         assert not r.passed and not r.error, (bug, name, r.value, r.error)
         assert {p.name for p in r.artifacts} == {"reference.png", "gpu.png", "diff.png"}
+
+
+def test_octree_child_order_needs_a_camera_where_d_x_and_d_z_differ_in_sign(ctx, shaders, broken_shaders):
+    """The octree's near-first mask with d_z's bit also setting x's: the declared cameras (d_x, d_z both
+    negative at the start, both positive from behind) cannot see it — `cglab mutate acceleration` lets
+    it survive — but one at yaw 305° (d_x > 0 > d_z) does. A gap for a declared check to close."""
+    from demos.acceleration.checks import _RES, SIZE, expected_counters_from, gpu_counters_from
+    from viewer.checks import Agreement, Check
+
+    cam = (("yaw", 305.0), ("pitch", 32.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))
+    check = Check("octree_counters_mixed_signs", gpu_counters_from(cam), expected_counters_from(cam), Agreement(1.0),
+                  "octree counters where d_x and d_z differ in sign", params={"structure": "octree", **_RES},
+                  size=SIZE, what="labels")
+    assert run_check(ctx, DEMO, check, shaders).passed
+    lib = broken_shaders.edit("acceleration/traverse.glsl", "(d.z < 0.0 ? 4 : 0)", "(d.z < 0.0 ? 5 : 0)")
+    r = run_check(ctx, DEMO, check, lib)
+    assert not r.passed and not r.error, (r.value, r.error)
 
 
 def test_no_labels_leaves_the_words_out_of_both_views(ctx, shaders):

@@ -197,10 +197,30 @@ def test_checks_fail_when_the_reflection_is_wrong(ctx, broken_shaders):
 
 
 def test_checks_fail_when_the_dda_steps_wrongly(ctx, broken_shaders):
-    lib = _break(broken_shaders, "intersect.glsl", "tmax[axis] += tdelta[axis];", "tmax[axis] += 0.5 * tdelta[axis];")
+    lib = broken_shaders.edit("common/dda.glsl", "w.tmax[axis] += w.tdelta[axis];",
+                              "w.tmax[axis] += 0.5 * w.tdelta[axis];")  # the walk intersect.glsl includes
     for name in ("grid_equals_brute_force", "triangle_tests_grid"):
         r = run_check(ctx, DEMO, CHECKS[name], lib)
         assert not r.passed and not r.error, (name, r)
+
+
+def test_a_walk_bound_too_short_needs_a_grazing_camera(ctx, shaders, broken_shaders):
+    """The DDA's loop bound r_x + r_y + r_z + 3 written r_x - r_y + r_z + 3: only a ray that crosses more
+    cells than that before its hit is cut short. No declared check has one (`cglab mutate ray_tracing`
+    lets it survive); a 32-cell grid seen at 2° above the ground from 6 away does — a gap for a declared
+    check to close."""
+    from demos.ray_tracing.checks import SIZE, displayed_from, expected_from
+    from viewer.checks import Check, ImageClose
+
+    cam = (("yaw", 45.0), ("pitch", 2.0), ("distance", 6.0), ("target", (0.0, 0.0, 0.0)))
+    check = Check("view_triangle_id_grazing", displayed_from(cam), expected_from(cam),
+                  ImageClose(tol=0.5 / 255, max_fraction=0.0005), "grazing rays through a fine grid",
+                  params={"show": "triangle_id", "use_grid": True, "grid_res": 32}, size=SIZE)
+    assert run_check(ctx, DEMO, check, shaders).passed
+    lib = _break(broken_shaders, "intersect.glsl", "u_grid_res.x + u_grid_res.y + u_grid_res.z + 3",
+                 "u_grid_res.x - u_grid_res.y + u_grid_res.z + 3")
+    r = run_check(ctx, DEMO, check, lib)
+    assert not r.passed and not r.error, (r.value, r.error)
 
 
 def test_grid_cost_check_fails_when_the_grid_is_ignored(ctx, broken_shaders):

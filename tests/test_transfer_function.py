@@ -426,8 +426,11 @@ def test_release_frees_every_gl_object(ctx, shaders):
 
 
 def _break(root, name: str, old: str, new: str) -> ShaderLibrary:
-    assert (root / "transfer_function" / name).read_text().count(old) == 1, old
-    return root.edit(f"transfer_function/{name}", old, new)
+    """Edit ``name`` of transfer_function's shaders (a path with a folder: under shaders/, e.g. the
+    DDA walk skip.glsl includes, ``common/dda.glsl``)."""
+    path = name if "/" in name else f"transfer_function/{name}"
+    assert (root / path).read_text().count(old) == 1, old
+    return root.edit(path, old, new)
 
 
 _CHECKS = {c.name: c for c in DEMO.checks}
@@ -581,11 +584,11 @@ def test_cpu_skipping_without_padding_loses_surfaces(monkeypatch):
 
 
 @pytest.mark.parametrize(("name", "old", "new", "failing"), [
-    ("skip.glsl", "    w.tmax[axis] += w.tdelta[axis];", "    w.tmax[axis] += 0.5 * w.tdelta[axis];",
+    ("common/dda.glsl", "    w.tmax[axis] += w.tdelta[axis];", "    w.tmax[axis] += 0.5 * w.tdelta[axis];",
      ["skipping_unchanged_frog_skeleton", "gpu_skipped_cells_equal_cpu"]),
     # a walk that leaves the grid too early only loses speed (the samples after it are all taken): the
     # skipped-cell count sees it
-    ("skip.glsl", "w.stp[a] = d[a] > 0.0 ? 1 : -1;", "w.stp[a] = 1;", ["gpu_skipped_cells_equal_cpu"]),
+    ("common/dda.glsl", "w.stp[a] = d[a] > 0.0 ? 1 : -1;", "w.stp[a] = 1;", ["gpu_skipped_cells_equal_cpu"]),
     ("skip.glsl", "texelFetch(u_macro, w.cell, 0)", "texelFetch(u_macro, w.cell.zyx, 0)",
      ["skipping_unchanged_frog_tissues", "gpu_skipped_cells_equal_cpu"]),
     ("raycast.frag", "                    k = max(k, k_end);", "                    k = k_end + 1;",

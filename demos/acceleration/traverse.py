@@ -16,7 +16,8 @@ node pushes its children far to near, so the **near child** is popped first: two
 axis ``a`` are near = lower when ``d_a ≥ 0``; ``2^D`` children in the order ``i XOR m`` (``i = 0 …``,
 bit ``j`` of ``m`` set when ``d_j < 0``). Empty leaves are never pushed.
 
-**Grid traversal** (3D-DDA, Amanatides & Woo): clip the ray to the grid's box, start in the cell of
+**Grid traversal** (3D-DDA, Amanatides & Woo; the shader's walk and slab test are
+``shaders/common/dda.glsl``, shared with the ray-tracing demo): clip the ray to the grid's box, start in the cell of
 the entry point, test the cell's primitives (hybrid: walk its tree with ``[t_min, t_best]``), stop
 once ``t_best ≤`` the cell's exit; else step across the nearest face (ties x, y, z).
 

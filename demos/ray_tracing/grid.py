@@ -7,7 +7,8 @@ overlap the voxel (very cheap to construct); walk the ray through the volume in 
 :func:`build_grid` records, per cell, the triangles whose bounding box overlaps it (a superset of
 those that touch it: more tests, never a different answer). :func:`grid_nearest_hit` walks each
 ray through the cells with the 3D-DDA of Amanatides & Woo, exactly as ``shaders/ray_tracing/
-intersect.glsl`` does, and counts the ray–triangle tests (watertight or Möller–Trumbore).
+intersect.glsl`` does (its walk: ``shaders/common/dda.glsl``, which the acceleration and transfer-function
+demos walk too), and counts the ray–triangle tests (watertight or Möller–Trumbore).
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ grid of the ray-tracing demo (lecture 5), reused: start in the cell of ``o + t_e
 ``Δt_a``. The samples ``t_k = t_entry + (k + ½) Δs`` with ``t_k < t_out`` are those
 ``k < k_end = ⌈(t_out - t_entry)/Δs - ½⌉``; in an empty cell they are skipped (``k ← max(k, k_end)``),
 otherwise taken as without skipping, so the image does not change. Mirrors
-``shaders/transfer_function/skip.glsl`` line by line.
+``shaders/transfer_function/skip.glsl`` and the walk it includes, ``shaders/common/dda.glsl``, line by line.
 """
 
 from __future__ import annotations

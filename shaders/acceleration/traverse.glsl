@@ -6,6 +6,7 @@
 // Counters: nodes = nodes taken off the stack and box-tested + cells entered; tests = triangle tests
 // (repeats included).
 #include "triangle.glsl"
+#include "common/dda.glsl"
 
 uniform sampler2D u_nodes;   // RGBA32F, two texels per node: (lo, first), (hi, code); TABLE_WIDTH nodes a row
 uniform sampler2D u_items;   // R32F: triangle ids of the leaves / cells, TABLE_WIDTH a row
@@ -19,7 +20,6 @@ const int TABLE_WIDTH = 1024;  // traverse.py / demo.py: TABLE_WIDTH
 const int STACK = 64;          // traverse.py: STACK
 const int ALL_AXES = 3;        // trees.py: ALL_AXES (2^3 children, bit j = upper half on axis j)
 const float BIG = 1e30;        // primitives.py: BIG
-const float PARALLEL = 1e-12;  // primitives.py: PARALLEL
 const float BOX_TOL = 1e-4;    // traverse.py: BOX_TOL
 
 struct Hit {
@@ -41,24 +41,6 @@ int item(int k) {
     return int(texelFetch(u_items, table_at(k), 0).x);
 }
 
-// Slab test: t0 = max(t_lo, entries), t1 = min(t_hi, exits); the ray meets the box when t0 <= t1
-// (less or equal: a flat box, a planar axis-aligned leaf such as the ground, is still hit).
-bool box_range(vec3 o, vec3 d, vec3 lo, vec3 hi, float t_lo, float t_hi, out float t0, out float t1) {
-    t0 = t_lo;
-    t1 = t_hi;
-    for (int a = 0; a < 3; ++a) {
-        if (abs(d[a]) < PARALLEL) {
-            if (o[a] < lo[a] || o[a] > hi[a]) return false;
-        } else {
-            float ta = (lo[a] - o[a]) / d[a];
-            float tb = (hi[a] - o[a]) / d[a];
-            t0 = max(t0, min(ta, tb));
-            t1 = min(t1, max(ta, tb));
-        }
-    }
-    return t0 <= t1;
-}
-
 // nearest first; on a tie the lower index, whatever the order of the tests
 void test_triangle(Ray r, int id, float t_lo, inout Hit h) {
     h.tests += 1;
@@ -69,7 +51,8 @@ void test_triangle(Ray r, int id, float t_lo, inout Hit h) {
     }
 }
 
-// Pop a node, test its box against [t_lo, t_best (1 + BOX_TOL)]; a leaf tests its triangles, an
+// Pop a node, test its box against [t_lo, t_best (1 + BOX_TOL)] (box_range, the slab test of
+// common/dda.glsl that also clips the grids' rays); a leaf tests its triangles, an
 // interior node pushes its children far to near so that the near child is popped first. Empty
 // leaves are never pushed.
 #define PUSH(child) { int c_ = (child); if (int(node_texel(c_, 1).w) != -1 && sp < STACK) { stack[sp] = c_; sp += 1; } }
@@ -111,40 +94,24 @@ void walk_tree(Ray r, int root, float t_lo, inout Hit h) {
 }
 
 // The nearest hit with t_lo < t < t_hi and the ray's counters. u_mode 0: the tree from node 0.
-// Grids: 3D-DDA (Amanatides & Woo) through the cells; in each cell its triangles (u_mode 1) or its
+// Grids: clip to the grid's box, then the 3D-DDA (Amanatides & Woo, common/dda.glsl) through the
+// cells; in each cell its triangles (u_mode 1) or its
 // tree (u_mode 2); stop once the best hit lies before the cell's exit. (One call of walk_tree, so
 // the compiler inlines it once.)
 Hit nearest_hit(vec3 o, vec3 d, float t_lo, float t_hi) {
     Hit h = Hit(t_hi, -1, 0, 0);
     Ray ray = make_ray(o, d);  // the watertight test's permutation and shear, once per ray
     bool grid = u_mode != 0;
-    vec3 lo = u_grid_lo;
-    vec3 hi = u_grid_lo + vec3(u_grid_res) * u_cell_size;
-    float t0 = t_lo;
-    float t1 = t_hi;
-    ivec3 cell = ivec3(0);
-    ivec3 stp = ivec3(0);
-    vec3 tmax = vec3(BIG);
-    vec3 tdelta = vec3(BIG);
-    if (grid) {
-        if (!box_range(o, d, lo, hi, t_lo, t_hi, t0, t1)) return h;
-        vec3 p = o + t0 * d;
-        cell = clamp(ivec3(floor((p - lo) / u_cell_size)), ivec3(0), u_grid_res - 1);
-        for (int a = 0; a < 3; ++a) {
-            if (abs(d[a]) >= PARALLEL) {
-                stp[a] = d[a] > 0.0 ? 1 : -1;
-                tmax[a] = (lo[a] + float(cell[a] + (stp[a] > 0 ? 1 : 0)) * u_cell_size[a] - o[a]) / d[a];
-                tdelta[a] = u_cell_size[a] / abs(d[a]);
-            }
-        }
-    }
+    Walk w;    // the walk and the end of the ray's range in the grid: read only when grid
+    float t1;
+    if (grid && !walk_enter(o, d, u_grid_lo, u_cell_size, u_grid_res, t_lo, t_hi, w, t1)) return h;
     int steps = grid ? u_grid_res.x + u_grid_res.y + u_grid_res.z + 3 : 1;
     for (int k = 0; k < steps; ++k) {
         int root = 0;
         int first = 0;
         int count = 0;
         if (grid) {
-            vec2 fc = texelFetch(u_cells, table_at(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z)), 0).xy;
+            vec2 fc = texelFetch(u_cells, table_at(w.cell.x + u_grid_res.x * (w.cell.y + u_grid_res.y * w.cell.z)), 0).xy;
             h.nodes += 1;
             root = u_mode == 2 ? int(fc.x) : -1;
             first = int(fc.x);
@@ -155,12 +122,9 @@ Hit nearest_hit(vec3 o, vec3 d, float t_lo, float t_hi) {
         }
         walk_tree(ray, root, t_lo, h);
         if (!grid) break;
-        float t_exit = min(tmax.x, min(tmax.y, tmax.z));
+        float t_exit = walk_exit(w);
         if (h.t <= t_exit || t_exit >= t1) break;
-        int axis = (tmax.x <= tmax.y && tmax.x <= tmax.z) ? 0 : (tmax.y <= tmax.z ? 1 : 2);
-        cell[axis] += stp[axis];
-        if (cell[axis] < 0 || cell[axis] >= u_grid_res[axis]) break;
-        tmax[axis] += tdelta[axis];
+        if (!walk_next(w, u_grid_res)) break;
     }
     return h;
 }

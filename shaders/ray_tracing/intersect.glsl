@@ -4,6 +4,7 @@
 // demos/ray_tracing/grid.py.
 
 #include "triangle.glsl"
+#include "common/dda.glsl"
 
 // u_triangles: one row per triangle, p0, p1, p2 (w = 1), (r, g, b, mirror)
 uniform int u_triangle_count;
@@ -54,50 +55,23 @@ ivec2 table_at(int k) {
 
 // The nearest hit. Linear search (u_use_grid == 0): every triangle, in index order. Uniform grid:
 // clip the ray to the grid's box, then visit the cells it crosses in order (3D-DDA, Amanatides &
-// Woo) and test only their triangles; stop once the best hit lies before the current cell's exit.
+// Woo: common/dda.glsl) and test only their triangles; stop once the best hit lies before the
+// current cell's exit.
 // Both walk the same loop with one call of test_triangle, so the compiler cannot round the same
 // test differently in the two modes: the grid changes which triangles are tested, not the answer.
 Hit nearest_hit(vec3 o, vec3 d, float t_min, float t_max, inout int tests) {
     Hit h = Hit(t_max, -1, 0.0, 0.0);
     Ray ray = make_ray(o, d);
     bool grid = u_use_grid == 1;
-    vec3 lo = u_grid_lo;
-    vec3 hi = u_grid_lo + vec3(u_grid_res) * u_cell_size;
-    float t0 = t_min;
-    float t1 = t_max;
-    ivec3 cell = ivec3(0);
-    ivec3 stp = ivec3(0);
-    vec3 tmax = vec3(BIG);
-    vec3 tdelta = vec3(BIG);
-    if (grid) {
-        for (int a = 0; a < 3; ++a) {
-            if (abs(d[a]) < 1e-12) {
-                if (o[a] < lo[a] || o[a] > hi[a]) return h;
-            } else {
-                float ta = (lo[a] - o[a]) / d[a];
-                float tb = (hi[a] - o[a]) / d[a];
-                t0 = max(t0, min(ta, tb));
-                t1 = min(t1, max(ta, tb));
-            }
-        }
-        if (t0 > t1) return h;
-        vec3 p = o + t0 * d;
-        cell = clamp(ivec3(floor((p - lo) / u_cell_size)), ivec3(0), u_grid_res - 1);
-        for (int a = 0; a < 3; ++a) {
-            if (abs(d[a]) >= 1e-12) {
-                stp[a] = d[a] > 0.0 ? 1 : -1;
-                float boundary = lo[a] + float(cell[a] + (stp[a] > 0 ? 1 : 0)) * u_cell_size[a];
-                tmax[a] = (boundary - o[a]) / d[a];
-                tdelta[a] = u_cell_size[a] / abs(d[a]);
-            }
-        }
-    }
+    Walk w;    // the walk and the end of the ray's range in the grid: read only when grid
+    float t1;
+    if (grid && !walk_enter(o, d, u_grid_lo, u_cell_size, u_grid_res, t_min, t_max, w, t1)) return h;
     int max_steps = grid ? u_grid_res.x + u_grid_res.y + u_grid_res.z + 3 : 1;
     for (int k = 0; k < max_steps; ++k) {
         int first = 0;
         int count = u_triangle_count;
         if (grid) {
-            vec2 fc = texelFetch(u_cells, table_at(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z)), 0).xy;
+            vec2 fc = texelFetch(u_cells, table_at(w.cell.x + u_grid_res.x * (w.cell.y + u_grid_res.y * w.cell.z)), 0).xy;
             first = int(fc.x);
             count = int(fc.y);
         }
@@ -106,12 +80,9 @@ Hit nearest_hit(vec3 o, vec3 d, float t_min, float t_max, inout int tests) {
             test_triangle(ray, id, t_min, h, tests);
         }
         if (!grid) break;
-        float t_exit = min(tmax.x, min(tmax.y, tmax.z));
+        float t_exit = walk_exit(w);
         if (h.t <= t_exit || t_exit >= t1) break;
-        int axis = (tmax.x <= tmax.y && tmax.x <= tmax.z) ? 0 : (tmax.y <= tmax.z ? 1 : 2);
-        cell[axis] += stp[axis];
-        if (cell[axis] < 0 || cell[axis] >= u_grid_res[axis]) break;
-        tmax[axis] += tdelta[axis];
+        if (!walk_next(w, u_grid_res)) break;
     }
     return h;
 }
