@@ -183,17 +183,11 @@ def test_planted_traversal_bugs_fail_the_checks(ctx, broken_shaders, tmp_path, b
         assert {p.name for p in r.artifacts} == {"reference.png", "gpu.png", "diff.png"}
 
 
-def test_octree_child_order_needs_a_camera_where_d_x_and_d_z_differ_in_sign(ctx, shaders, broken_shaders):
-    """The octree's near-first mask with d_z's bit also setting x's: the declared cameras (d_x, d_z both
-    negative at the start, both positive from behind) cannot see it — `cglab mutate acceleration` lets
-    it survive — but one at yaw 305° (d_x > 0 > d_z) does. A gap for a declared check to close."""
-    from demos.acceleration.checks import _RES, SIZE, expected_counters_from, gpu_counters_from
-    from viewer.checks import Agreement, Check
-
-    cam = (("yaw", 305.0), ("pitch", 32.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))
-    check = Check("octree_counters_mixed_signs", gpu_counters_from(cam), expected_counters_from(cam), Agreement(1.0),
-                  "octree counters where d_x and d_z differ in sign", params={"structure": "octree", **_RES},
-                  size=SIZE, what="labels")
+def test_octree_child_order_is_checked_from_a_camera_where_d_x_and_d_z_differ_in_sign(ctx, shaders, broken_shaders):
+    """The octree's near-first mask with d_z's bit also setting x's: the starting camera and the one from
+    behind (d_x, d_z of one sign) cannot see it (`cglab mutate acceleration` let it survive); the declared
+    ``octree_counters_mixed_signs`` (yaw 305°: d_x > 0 > d_z) does."""
+    check = next(c for c in DEMO.checks if c.name == "octree_counters_mixed_signs")
     assert run_check(ctx, DEMO, check, shaders).passed
     lib = broken_shaders.edit("acceleration/traverse.glsl", "(d.z < 0.0 ? 4 : 0)", "(d.z < 0.0 ? 5 : 0)")
     r = run_check(ctx, DEMO, check, lib)

@@ -204,18 +204,11 @@ def test_checks_fail_when_the_dda_steps_wrongly(ctx, broken_shaders):
         assert not r.passed and not r.error, (name, r)
 
 
-def test_a_walk_bound_too_short_needs_a_grazing_camera(ctx, shaders, broken_shaders):
+def test_a_walk_bound_too_short_is_checked_by_grazing_rays(ctx, shaders, broken_shaders):
     """The DDA's loop bound r_x + r_y + r_z + 3 written r_x - r_y + r_z + 3: only a ray that crosses more
-    cells than that before its hit is cut short. No declared check has one (`cglab mutate ray_tracing`
-    lets it survive); a 32-cell grid seen at 2° above the ground from 6 away does — a gap for a declared
-    check to close."""
-    from demos.ray_tracing.checks import SIZE, displayed_from, expected_from
-    from viewer.checks import Check, ImageClose
-
-    cam = (("yaw", 45.0), ("pitch", 2.0), ("distance", 6.0), ("target", (0.0, 0.0, 0.0)))
-    check = Check("view_triangle_id_grazing", displayed_from(cam), expected_from(cam),
-                  ImageClose(tol=0.5 / 255, max_fraction=0.0005), "grazing rays through a fine grid",
-                  params={"show": "triangle_id", "use_grid": True, "grid_res": 32}, size=SIZE)
+    cells than that before its hit is cut short; the declared ``view_triangle_id_grazing`` (a 32-cell grid
+    seen 2° above the ground) has such rays (`cglab mutate ray_tracing` let the bug survive before it)."""
+    check = next(c for c in DEMO.checks if c.name == "view_triangle_id_grazing")
     assert run_check(ctx, DEMO, check, shaders).passed
     lib = _break(broken_shaders, "intersect.glsl", "u_grid_res.x + u_grid_res.y + u_grid_res.z + 3",
                  "u_grid_res.x - u_grid_res.y + u_grid_res.z + 3")

@@ -113,6 +113,7 @@ def expected_gpu_brute_force(run: CheckRun) -> np.ndarray:
 #: child order), and grazing rays that walk many grid cells before they meet the ground
 BEHIND = (("yaw", 215.0), ("pitch", 32.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))
 GRAZING = (("yaw", 35.0), ("pitch", 4.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))
+MIXED = (("yaw", 305.0), ("pitch", 32.0), ("distance", 3.6), ("target", (0.0, 0.25, 0.0)))  # d_x > 0 > d_z
 
 
 def gpu_counters_from(camera: tuple):
@@ -239,6 +240,10 @@ CHECKS = (
           "the octree seen from behind (yaw 215°: rays with d_x > 0): its children must be pushed far to near by "
           "the signs of d on every axis, so the nodes visited and tests per ray equal the CPU's on every pixel "
           "off the near-tie band, as from the starting camera",
+          params={"structure": "octree", **_RES}, size=SIZE, what="labels"),
+    Check("octree_counters_mixed_signs", gpu_counters_from(MIXED), expected_counters_from(MIXED), Agreement(1.0),
+          "the octree from yaw 305° (d_x > 0 > d_z): the near-first order comes from one sign bit per axis, and a "
+          "bit of z's sign leaking into x's shows only where the two signs differ; every count must equal the CPU's",
           params={"structure": "octree", **_RES}, size=SIZE, what="labels"),
     Check("grid_counters_grazing", gpu_counters_from(GRAZING), expected_counters_from(GRAZING), Agreement(1.0),
           "a 48-cell grid seen at 4° above the ground: grazing rays walk many cells (up to the x + y + z bound of "

@@ -35,6 +35,8 @@ def check_camera(size: tuple[int, int], camera: tuple | None = None) -> tuple[np
 CLOSE_UP = (("yaw", 35.0), ("pitch", 20.0), ("distance", 1.2), ("target", (0.1, 0.5, -0.6)))
 #: straight from above: the whole ground, triangle 0 (behind the back mirror from the start) included
 ABOVE = (("yaw", 35.0), ("pitch", 80.0), ("distance", 11.0), ("target", (0.0, 0.0, 0.0)))
+#: 2° above the ground from 6 away: rays that cross many grid cells before their hit
+GRAZING = (("yaw", 45.0), ("pitch", 2.0), ("distance", 6.0), ("target", (0.0, 0.0, 0.0)))
 
 
 def material_of(values: Values) -> Material:
@@ -318,6 +320,11 @@ CHECKS = (
           "the triangle_id view from above: every triangle's exact label colour, triangle 0 (id 0, a corner of the "
           "ground the starting camera cannot see; 31 px) included; 0.05 % (10 px) left for other drivers",
           params={"show": "triangle_id"}, size=SIZE),
+    Check("view_triangle_id_grazing", displayed_from(GRAZING), expected_from(GRAZING),
+          ImageClose(tol=0.5 / 255, max_fraction=0.0005),
+          "grazing rays (2° above the ground) through a 32-cell grid: each walks up to the 3D-DDA's r_x + r_y + r_z "
+          "+ 3 cells before its hit, so a walk cut short shows as wrong labels; 0.05 % left for other drivers",
+          params={"show": "triangle_id", "use_grid": True, "grid_res": 32}, size=SIZE),
     Check("exact_edge_hits_watertight", gpu_exact_edge_hits, expected_exact_edge_hits, Agreement(1.0),
           "rays straight down through the ground's shared vertices and edges, exact in float32: the watertight "
           "test hits every triangle there at t = 5 exactly and the lowest index wins, as in float64; the rays "
