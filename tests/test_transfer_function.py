@@ -447,8 +447,10 @@ _CHECKS = {c.name: c for c in DEMO.checks}
     ("raycast.frag", "if (A >= u_termination) break;  // early ray termination", "", ["gpu_early_termination"]),
     ("raycast.frag", "ray_sample(dir, t.x, n - 1 - i);", "ray_sample(dir, t.x, i);",
      ["gpu_post_back_to_front", "gpu_pre_back_to_front"]),
+    ("raycast.frag", "vec4(n > 0 ? heat(", "vec4(n >= 0 ? heat(", ["skipped_cells_view"]),
+    ("raycast.frag", "vec4(n > 0 ? heat(", "vec4(n > 1 ? heat(", ["skipped_cells_view"]),
 ], ids=["f2b_opacity_without_1_minus_A", "no_opacity_correction", "voxel_corners", "always_post",
-        "no_early_termination", "b2f_walks_forwards"])
+        "no_early_termination", "b2f_walks_forwards", "heat_on_missed_rays", "one_sample_rim_as_background"])
 def test_checks_fail_when_the_shader_is_wrong(ctx, broken_shaders, tmp_path, name, old, new, failing):
     lib = _break(broken_shaders, name, old, new)
     for check in failing:

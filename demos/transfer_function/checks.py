@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from demos.transfer_function.raycast import ray_samples, skip_counts
+from demos.transfer_function.raycast import hit_mask, ray_samples, skip_counts, skipped_cells_picture
 from demos.transfer_function.reference import composite_back_to_front, composite_front_to_back, over_background
 from demos.transfer_function.scene import cast_settings, check_camera, cpu_image, volume_of
+from demos.transfer_function.skipping import minmax_grid
 from viewer.check_run import CheckRun
 from viewer.checks import Agreement, Check, Differs, ImageClose, MaxRelativeError, ScalarAtMost
 
@@ -47,6 +48,16 @@ def _cpu_skipped_cells(run: CheckRun) -> np.ndarray:
     """How many empty macro cells each ray skips, by the numpy 3D-DDA walk (``(h, w)`` int64)."""
     view, proj = check_camera(run.size)
     return skip_counts(volume_of(run.values).data, view, proj, run.size, **cast_settings(run.values))
+
+
+def _cpu_skipped_picture(run: CheckRun) -> np.ndarray:
+    """The skipped-cells view from the numpy walk's counts: heat where a ray has samples, else background."""
+    view, proj = check_camera(run.size)
+    settings = cast_settings(run.values)
+    data = volume_of(run.values).data
+    res = minmax_grid(data, int(run.values.macro_cell)).res
+    return skipped_cells_picture(_cpu_skipped_cells(run), hit_mask(view, proj, run.size, **settings), res,
+                                 run.values.background)
 
 
 def _no_difference(run: CheckRun) -> float:
@@ -118,6 +129,14 @@ CHECKS: tuple[Check, ...] = (
           "the view, the image takes every sample): the same counts as the numpy walk, as above",
           params=FROG_CHECK | {"resolution": 64, "tf_preset": "frog_skeleton", "skipping": False}, size=CHECK_SIZE,
           what="labels"),
+    Check("skipped_cells_view", "gpu_skipped_picture", _cpu_skipped_picture,
+          ImageClose(tol=2 / 255, max_fraction=0.002),
+          "the heat view as the window draws it: heat(skipped / ⌈|res|⌉) where the ray takes samples, the "
+          "background where it misses the box (a ray with no samples is not a black 'no cells skipped'); "
+          "measured: 1 pixel in 9216 off by one cell (a ray grazing a cell's edge); 0.2 % allowed, while the "
+          "rim of one-sample rays (0.6 %) drawn as background must fail",
+          params=FROG_CHECK | {"resolution": 64, "tf_preset": "frog_skeleton", "show": "skipped_cells"},
+          size=CHECK_SIZE),
     Check("frog_pre_differs_from_post", "gpu_image", _cpu_post, Differs(8 / 255, 0.10),
           "teaching point: post-interpolative classification of labels paints false tissues on every "
           "boundary; the GPU's pre-interpolative frog differs from the post-interpolative reference by "

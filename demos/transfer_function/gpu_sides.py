@@ -45,3 +45,8 @@ class GpuSides:
         """How many empty macro cells each pixel's ray skipped (with the values' ``skipping``: the heat view
         walks the cells either way), ``(h, w)`` int64."""
         return np.rint(self._raw(run, RAW_SKIPPED, bool(run.values.skipping))[..., 0]).astype(np.int64)
+
+    def gpu_skipped_picture(self, run: CheckRun) -> np.ndarray:
+        """The skipped-cells view as the window draws it (``show = skipped_cells``: the heat colour where the
+        ray has samples, the background where it has none), ``(h, w, 3)`` in [0, 1]."""
+        return self._raw(run, SHOW_CODE["skipped_cells"], bool(run.values.skipping))[..., :3]

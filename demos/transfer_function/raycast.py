@@ -33,6 +33,8 @@ from demos.transfer_function.skipping import (
     MacroWalk,
     cells_skipped,
     empty_cells,
+    heat,
+    heat_max,
     macro_walk,
     minmax_grid,
     skipped_samples,
@@ -354,6 +356,21 @@ def skip_counts(volume: np.ndarray, view: np.ndarray, projection: np.ndarray, si
     out = np.zeros(rc.n_pixels, np.int64)
     out[rc.hit] = cells_skipped(rc.walk, rc.n, last, acc_a >= termination)
     return out.reshape(size[1], size[0])
+
+
+def skipped_cells_picture(counts: np.ndarray, hit: np.ndarray, res: Sequence[int],
+                          background: Sequence[float]) -> np.ndarray:
+    """What ``show = skipped_cells`` draws, ``(h, w, 3)`` in [0, 1]: ``heat(skipped / ⌈|res|⌉)`` (black →
+    red → yellow → white) where the ray has samples (``hit``: n > 0), the background where it misses."""
+    return np.where(hit[..., None], heat(counts / heat_max(res)), np.asarray(background, dtype=np.float64))
+
+
+def hit_mask(view: np.ndarray, projection: np.ndarray, size: tuple[int, int], box_min: Sequence[float],
+             box_max: Sequence[float], step: float, **_: object) -> np.ndarray:
+    """Which pixels' rays take at least one sample of the box, ``(h, w)`` bool."""
+    eye, dirs = generate_rays(view, projection, size)
+    t0, t1 = ray_box(eye, dirs.reshape(-1, 3), np.asarray(box_min, float), np.asarray(box_max, float))
+    return (sample_count(t0, t1, step) > 0).reshape(size[1], size[0])
 
 
 def _over_background(rc: Caster, acc_c: np.ndarray, acc_a: np.ndarray, background: Sequence[float],

@@ -216,10 +216,16 @@ def cells_skipped(walk: MacroWalk, n: np.ndarray, last_taken: np.ndarray, termin
     return np.sum(visited & walk.empty, axis=1).astype(np.int64)
 
 
+def heat(x: np.ndarray) -> np.ndarray:
+    """The skipped-cells view's heat ramp at ``x`` in [0, 1] (clamped), black → red → yellow → white:
+    ``(3x, 3x − 1, 3x − 2)`` clamped to [0, 1] (raycast.frag's ``heat``); ``x.shape + (3,)``."""
+    x = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)[..., None]
+    return np.clip(np.concatenate([3 * x, 3 * x - 1, 3 * x - 2], axis=-1), 0.0, 1.0)
+
+
 def heat_colors(count: int = 64) -> np.ndarray:
-    """The skipped-cells view's heat ramp, black → red → yellow → white, ``(count, 3)`` (the shader's ``heat``)."""
-    x = np.linspace(0.0, 1.0, count)[:, None]
-    return np.clip(np.hstack([3 * x, 3 * x - 1, 3 * x - 2]), 0.0, 1.0)
+    """The heat ramp at ``count`` evenly spaced points, ``(count, 3)`` (the view's colour bar)."""
+    return heat(np.linspace(0.0, 1.0, count))
 
 
 def heat_max(res: np.ndarray) -> float:
