@@ -138,7 +138,7 @@ def test_broken_include_reports_the_included_file_and_recovers(env, ctx):
     gc.collect()  # what earlier tests in this worker left (dropped objects, programs of failed
     collect_gl_garbage(ctx)  # compiles: a mutation test's) is freed now, not during this census
     release_failed_programs(ctx)
-    census = _gl_census(ctx)
+    census, limit = _gl_census(ctx)
     for cycle, blue in enumerate((0.2, 0.6, 0.9, 0.4)):
         env.edit(env.tint, "return vec3(", "return undefined_name + vec3(")
         recs = env.wait_reload()
@@ -158,7 +158,7 @@ def test_broken_include_reports_the_included_file_and_recovers(env, ctx):
         assert close_to(before, (0.5, 0.25, blue)), (cycle, before)
     gc.collect()
     collect_gl_garbage(ctx)
-    assert _gl_census(ctx) == census, "failed compiles must not leak programs or shaders"
+    assert _gl_census(ctx, limit)[0] == census, "failed compiles must not leak programs or shaders"
 
 
 def test_python_syntax_error_keeps_last_good_version_and_recovers(env):
@@ -325,8 +325,9 @@ def test_rapid_same_size_edits_are_each_picked_up(env):
         assert close_to(env.pixel(), (0.5, float(green), 0.5)), green
 
 
-def _gl_census(ctx, probe_limit: int = 0) -> dict[str, int]:
-    """Live GL object names of each kind, asked of the driver (``glIs*`` over every id in use)."""
+def _gl_census(ctx, probe_limit: int = 0) -> tuple[dict[str, int], int]:
+    """Live GL object names of each kind, asked of the driver (``glIs*`` over every id in use, at least up
+    to ``probe_limit``), and the highest id asked about."""
     egl = ctypes.CDLL("libEGL.so.1")
     egl.eglGetProcAddress.restype = ctypes.c_void_p
     egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
@@ -336,25 +337,34 @@ def _gl_census(ctx, probe_limit: int = 0) -> dict[str, int]:
     delete_shader = ctypes.CFUNCTYPE(None, ctypes.c_uint)(egl.eglGetProcAddress(b"glDeleteShader"))
     shader = create_shader(0x8B31)  # a fresh name: above every program and shader name in use
     delete_shader(shader)
+    # every kind has its own names: a fresh one of each, or an old texture above the buffers' and shaders'
+    # names (left by an earlier test in this worker) is missed by the first count and found by the second
     probe = ctx.buffer(reserve=4)
-    limit = max(probe.glo, shader, probe_limit) + 256
-    probe.release()
+    fbo = ctx.simple_framebuffer((1, 1))  # a renderbuffer (its colour) and the framebuffer itself
+    tex = ctx.texture((1, 1), 4)
+    limit = max(probe.glo, shader, fbo.glo, *(a.glo for a in fbo.color_attachments), tex.glo, probe_limit) + 256
+    for obj in (probe, fbo, *fbo.color_attachments, fbo.depth_attachment, tex):
+        obj.release()
     out = {}
     for name in ("glIsBuffer", "glIsTexture", "glIsProgram", "glIsShader", "glIsVertexArray",
                  "glIsFramebuffer", "glIsRenderbuffer", "glIsSampler"):
         fn = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(egl.eglGetProcAddress(name.encode()))
         out[name] = sum(fn(i) for i in range(1, limit))
-    return out
+    return out, limit
 
 
 def test_hundred_reloads_leave_the_gl_object_count_flat(env, ctx):
     first = weakref.ref(env.live.demo)
     assert env.pixel() is not None
+    text = env.module.read_text()
+    env.module.write_text(text.replace("GREEN = 0.25", "GREEN = 0.26"))  # one reload before counting: what
+    env.live.apply([env.tint])  # is made once on first use (a cache) is not a leak; a leak grows with each
+    assert env.live.apply([env.module])[-1].ok
+    assert env.pixel() is not None  # the new instance's first frame: the old one is let go
     gc.collect()
     collect_gl_garbage(ctx)
-    baseline = _gl_census(ctx)
+    baseline, baseline_limit = _gl_census(ctx)
     n_res = len(env.live.instance.gl)
-    text = env.module.read_text()
     for i in range(100):
         env.module.write_text(text.replace("GREEN = 0.25", f"GREEN = {0.25 + (i % 7) / 100:.2f}"))
         if i % 10 == 5:  # and a shader edit now and then
@@ -370,7 +380,7 @@ def test_hundred_reloads_leave_the_gl_object_count_flat(env, ctx):
     collect_gl_garbage(ctx)
     assert len(ctx.objects) == 0
     assert len(env.live.instance.gl) == n_res
-    after = _gl_census(ctx, probe_limit=0)
+    after, _ = _gl_census(ctx, probe_limit=baseline_limit)
     assert after == baseline, f"GL objects grew over 100 reloads: {baseline} -> {after}"
     assert first() is None, "the first instance is still referenced after 100 reloads"
 
