@@ -27,7 +27,6 @@ from demos.ray_tracing.edges import EDGE, MIDPOINT, VERTEX, aim_at_edges, leak_l
 from demos.ray_tracing.reference import EDGE_EPS, primary_hits
 from demos.ray_tracing.scene import scene_topology
 from viewer.check_run import run_check
-from viewer.gl import GLResources
 from viewer.rays import METHODS, generate_rays, nearest_hit
 from viewer.render import instantiate, render_image
 from viewer.shaders import ShaderLibrary
@@ -357,43 +356,23 @@ def test_gpu_shadow_rays_through_shared_edges_stay_blocked(ctx, shaders):
     assert lit["watertight"] == 0 and lit["moller_trumbore"] > 20, lit
 
 
-def test_the_shaders_exact_tie_break_is_exact(ctx, broken_shaders):
+def test_the_shaders_exact_tie_break_is_exact(ctx, shaders, broken_shaders):
     """triangle.glsl (included by intersect.glsl) settles an edge function whose two float products round
-    to the same number with integer arithmetic (GLSL 3.30 has no double): its sign must be that of the
-    exact a b - c d."""
-    (broken_shaders / "ray_tracing/exact_probe.frag").write_text(
-        '#version 330 core\n#include "intersect.glsl"\nuniform sampler2D u_in;\nout vec4 f_color;\n'
-        "void main() {\n    vec4 q = texelFetch(u_in, ivec2(gl_FragCoord.xy), 0);\n"
-        "    f_color = vec4(float(exact_difference_sign(q.x, q.y, q.z, q.w)), "
-        "float(rounded_sign(q.x * q.y, q.z * q.w)), 0.0, 1.0);\n}\n")
-    rng = np.random.default_rng(4)
-    n = 256 * 64
-    a, b, c = (rng.uniform(0.5, 2.0, n) * 2.0 ** rng.integers(-20, 20, n) * rng.choice([-1, 1], n)
-               for _ in range(3))
-    a, b, c = (x.astype(np.float32) for x in (a, b, c))
-    d = (a.astype(np.float64) * b / c).astype(np.float32)
-    d = d + (rng.choice([-1, 0, 0, 0, 0, 0, 1], n) * np.spacing(np.abs(d))).astype(np.float32)
-    d[: n // 8] = rng.uniform(-4, 4, n // 8).astype(np.float32)  # some that do not tie
-    d[n // 8: n // 8 + 64] = 0.0
-    q = np.stack([a, b, c, d], axis=1).astype(np.float32)
+    to the same number with integer arithmetic (GLSL 3.30 has no double): the declared exact_tie_signs
+    gives it inputs that tie (both signs) and passes; k from e_a - e_b instead of e_a + e_b fails it (it
+    survived `cglab mutate ray_tracing` while only this test's own probe reached the function)."""
+    from demos.ray_tracing.ties import tie_inputs
+
+    a, b, c, d = tie_inputs().T
     tie = (a * b) == (c * d)
     exact = np.sign(a.astype(np.float64) * b - c.astype(np.float64) * d)
+    n = len(a)
     assert tie.sum() > n // 4 and (exact[tie] > 0).sum() > n // 16 and (exact[tie] < 0).sum() > n // 16
-    gl = GLResources(ctx, ShaderLibrary(broken_shaders.root))
-    try:
-        prog = gl.program("ray_tracing/fullscreen.vert", "ray_tracing/exact_probe.frag")
-        vao = gl.vertex_array(prog, [(gl.buffer(np.array([[-1, -1], [3, -1], [-1, 3]], "f4")), "2f", "in_position")])
-        tex = gl.texture((256, 64), 4, q.tobytes(), dtype="f4")
-        tex.use(location=0)
-        prog.set(u_in=0)
-        with gl.offscreen((256, 64), dtype="f4", depth=False) as target:
-            vao.render()
-            out = target.read(components=4)[::-1].reshape(-1, 4)  # bottom row first, as uploaded
-    finally:
-        gl.release_all()
-    np.testing.assert_array_equal(out[tie, 0], exact[tie])
-    np.testing.assert_array_equal(out[~tie, 1], exact[~tie])  # the rounded comparison is right where it is not a tie
-    assert (out[tie, 1] == 0).all()
+    check = CHECKS["exact_tie_signs"]
+    assert run_check(ctx, DEMO, check, shaders).passed
+    lib = _break(broken_shaders, "triangle.glsl", "int k = int(e.x + e.y)", "int k = int(e.x - e.y)")
+    r = run_check(ctx, DEMO, check, lib)
+    assert not r.passed and not r.error, (r.value, r.error)
 
 
 def test_edge_checks_fail_when_the_shader_leaks(ctx, broken_shaders):

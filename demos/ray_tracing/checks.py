@@ -17,6 +17,7 @@ import numpy as np
 from demos.ray_tracing.grid import build_grid, grid_nearest_hit
 from demos.ray_tracing.reference import EDGE_EPS, Material, edge_ray_labels, primary_hits, trace
 from demos.ray_tracing.scene import CAMERA, GROUND_CELLS, GROUND_HALF, build_scene, scene_topology
+from demos.ray_tracing.ties import expected_edge_signs, gpu_edge_signs
 from demos.ray_tracing.views import offset_frame, view_colors
 from viewer.camera import OrbitCamera
 from viewer.check_run import CheckRun
@@ -325,6 +326,12 @@ CHECKS = (
           "grazing rays (2° above the ground) through a 32-cell grid: each walks up to the 3D-DDA's r_x + r_y + r_z "
           "+ 3 cells before its hit, so a walk cut short shows as wrong labels; 0.05 % left for other drivers",
           params={"show": "triangle_id", "use_grid": True, "grid_res": 32}, size=SIZE),
+    Check("exact_tie_signs", gpu_edge_signs, expected_edge_signs, Agreement(1.0),
+          "the watertight test's edge sign where the two float32 products tie: triangle.glsl's integer "
+          "tie-break (exact_difference_sign) must give the exact sign of a b - c d, which float64 computes "
+          "exactly, for 16,384 inputs built to tie (and the rounded comparison alone where they do not); "
+          "exact arithmetic: every row must match",
+          params={"intersection": "watertight"}, size=(256, 64), what="labels"),
     Check("exact_edge_hits_watertight", gpu_exact_edge_hits, expected_exact_edge_hits, Agreement(1.0),
           "rays straight down through the ground's shared vertices and edges, exact in float32: the watertight "
           "test hits every triangle there at t = 5 exactly and the lowest index wins, as in float64; the rays "
