@@ -1,5 +1,5 @@
 """Bidirectional path tracing (lecture section 6: "for each vertex on the camera path, check visibility to
-each vertex on the light path"): a progressive GLSL bidirectional path tracer with every strategy (s, t)
+each vertex on the light path"): a progressive GLSL bidirectional path tracer with the strategies (s, t ≥ 2)
 weighted by multiple importance sampling, beside the path tracer at equal samples or equal time, in a Cornell
 box lit only indirectly (or by a caustic off a mirror), held to statistical checks against a numpy twin.
 

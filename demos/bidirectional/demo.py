@@ -1,4 +1,4 @@
-"""The bidirectional demo: a progressive GLSL bidirectional path tracer (every strategy ``(s, t)``, MIS)
+"""The bidirectional demo: a progressive GLSL bidirectional path tracer (the strategies ``(s, t)`` with ``t ≥ 2``, MIS)
 beside the path tracer, in a Cornell box whose light faces the ceiling.
 
 Every picture is ``shaders/bidirectional/bdpt.frag`` accumulated into float targets
@@ -50,7 +50,7 @@ def rmse_estimate(est: dict[str, Any]) -> float:
 
 class BidirectionalDemo(Demo):
     id = "bidirectional"
-    title = "Bidirectional path tracing: light and camera subpaths, every strategy (s, t), MIS"
+    title = "Bidirectional path tracing: light and camera subpaths, the strategies (s, t ≥ 2), MIS"
     section = "6. Illumination"
     topics = ("bidirectional path tracing", "light subpath", "camera subpath", "connection strategies",
               "multiple importance sampling", "power heuristic", "balance heuristic", "indirect light",
