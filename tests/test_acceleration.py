@@ -3,9 +3,6 @@ coordinate cycling, and the GPU checks seen to fail for planted traversal bugs."
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -26,13 +23,6 @@ def _random_scene(seed: int, n: int = 150) -> tuple[np.ndarray, np.ndarray, np.n
     o = rng.uniform(-1.6, 1.6, size=(600, 3))
     d = rng.normal(size=(600, 3))
     return tri, o, d / np.linalg.norm(d, axis=1, keepdims=True)
-
-
-def test_import_has_no_side_effects():
-    code = ("import sys, demos.acceleration; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'PIL'}; "
-            "print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
 
 
 @pytest.mark.parametrize("kind", [*KINDS, "brute_force"])

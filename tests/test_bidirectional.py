@@ -24,16 +24,6 @@ def fresh_cpu_cache():
     bd_checks._cpu.cache_clear()
 
 
-def test_import_has_no_side_effects():
-    import subprocess
-    import sys
-
-    code = ("import sys, demos.bidirectional; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'glfw', 'imgui_bundle'}; "
-            "print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
-
-
 def test_the_upturned_light_faces_the_ceiling():
     down, up = cornell_room("ceiling"), cornell_room("up", light_drop=0.08)
     for scene, sign in ((down, -1), (up, 1)):

@@ -41,16 +41,6 @@ def _upper(n: int) -> np.ndarray:
     return d / np.linalg.norm(d, axis=1, keepdims=True)
 
 
-def test_import_has_no_side_effects():
-    import subprocess
-    import sys
-
-    code = ("import sys, demos.brdf; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'glfw', 'imgui_bundle', "
-            "'PIL'}; print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
-
-
 @pytest.mark.parametrize("name", list(CHECK_MATERIALS))
 def test_reciprocity_and_horizon(name):
     m = CHECK_MATERIALS[name]

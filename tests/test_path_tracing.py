@@ -23,16 +23,6 @@ def fresh_cpu_cache():
     pt_checks._cpu.cache_clear()
 
 
-def test_import_has_no_side_effects():
-    import subprocess
-    import sys
-
-    code = ("import sys, demos.path_tracing; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'glfw', 'imgui_bundle'}; "
-            "print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
-
-
 def test_cornell_geometry_is_the_published_box():
     s = cornell_box()
     c = s["corners"]

@@ -36,16 +36,6 @@ def _wall_points(n: int, seed: int) -> np.ndarray:
     return p
 
 
-def test_import_has_no_side_effects():
-    import subprocess
-    import sys
-
-    code = ("import sys, demos.photon_mapping; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'glfw', 'imgui_bundle'};"
-            " print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
-
-
 @pytest.mark.parametrize(("kind", "k"), [("walls", 1), ("walls", 30), ("cube", 12), ("duplicates", 7)])
 def test_knn_equals_brute_force_and_scipy(kind, k):
     from scipy.spatial import cKDTree

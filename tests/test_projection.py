@@ -21,16 +21,6 @@ from viewer.render import instantiate, render_image
 from viewer.shaders import ShaderLibrary
 
 
-def test_import_has_no_side_effects():
-    import subprocess
-    import sys
-
-    code = ("import sys, demos.projection; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'glfw', 'imgui_bundle'}; "
-            "print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
-
-
 def test_pipeline_stages_follow_the_lecture():
     v = DEMO.schema.defaults()
     m = study_matrices(v)

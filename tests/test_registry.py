@@ -99,8 +99,8 @@ def test_demo_modules_are_importable_without_side_effects():
         import sys
         from viewer.registry import Registry
         Registry().all()
-        heavy = {'pyvista', 'vtk', 'trimesh', 'glfw', 'imgui_bundle', 'PIL.Image'}
-        print(sorted(heavy & set(sys.modules)))
+        heavy = {'pyvista', 'vtk', 'vtkmodules', 'trimesh', 'scipy', 'glfw', 'imgui_bundle', 'PIL'}
+        print(sorted({m.split('.')[0] for m in sys.modules} & heavy))
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

@@ -29,16 +29,6 @@ from viewer.render import instantiate, render_image
 from viewer.shaders import ShaderLibrary
 
 
-def test_import_has_no_side_effects():
-    import subprocess
-    import sys
-
-    code = ("import sys, demos.sampling; heavy = {'pyvista', 'vtk', 'trimesh', 'scipy', 'glfw', 'imgui_bundle', "
-            "'PIL'}; print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
-
-
 def test_halton_is_the_radical_inverse():
     assert radical_inverse(np.array([1, 2, 3, 4, 5]), 2) == pytest.approx([0.5, 0.25, 0.75, 0.125, 0.625])
     np.testing.assert_allclose(halton(3), [[0.5, 1 / 3], [0.25, 2 / 3], [0.75, 1 / 9]])

@@ -3,9 +3,6 @@ references, the volume loader's errors, the editor, and its GPU checks seen to f
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -36,13 +33,6 @@ from viewer.render import instantiate, render_image
 from viewer.shaders import ShaderLibrary
 
 RNG = np.random.default_rng(7)
-
-
-def test_import_has_no_side_effects():
-    code = ("import sys, demos.transfer_function; heavy = {'pyvista', 'vtk', 'vtkmodules', 'scipy', 'trimesh', "
-            "'glfw', 'imgui_bundle'}; print(sorted(heavy & set(sys.modules)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]"
 
 
 # --- compositing -------------------------------------------------------------------------------
